@@ -1,0 +1,5 @@
+import sys
+
+from pico_fsm.cli import main
+
+sys.exit(main())

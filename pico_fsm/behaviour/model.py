@@ -1,0 +1,44 @@
+"""The model the state machines run on: what PICO knows at this tick.
+
+The transitions machine is built on one ``Pico``; conditions, actions and controllers (see
+``pico_fsm.fsm.registry``) read it and write only its ``memory`` and ``command``. It holds no
+simulator object: the same model runs on any source of ``Percept`` values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from pico_fsm.messages import STOP, Percept, Situation, Twist
+
+
+@dataclass
+class Memory:
+    """What the behaviour remembers between ticks (the seed keeps these in its nodes)."""
+
+    corridor_width_m: float | None = None  # remembered width for one-wall centring
+    state_entered_t: float = 0.0  # simulated time the active leaf state was entered
+    turn_choice: str | None = None  # "left" / "right" / "ahead" / "back" chosen at a crossing
+    crossing: str | None = None  # crossing type found at the last centre
+    turn_start_yaw: float | None = None  # odometry yaw when the turn began
+    last_progress_t: float = 0.0  # for stuck detection
+    last_progress_xy: tuple[float, float] = (0.0, 0.0)
+    extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
+
+
+@dataclass
+class Pico:
+    """The transitions model. ``state`` is set by the machine."""
+
+    percept: Percept | None = None
+    situation: Situation = field(default_factory=Situation)
+    memory: Memory = field(default_factory=Memory)
+    command: Twist = STOP
+    mapper: Any = None  # pico_fsm.behaviour.mapper.Mapper
+    crossings: Any = None  # the crossing patterns loaded from machines/crossings.yaml
+    state: str = ""
+
+    @property
+    def t(self) -> float:
+        return self.percept.t if self.percept is not None else 0.0

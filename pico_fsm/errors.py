@@ -1,0 +1,36 @@
+"""Errors about the user's input: always one line, ``file:line:col: message``, exit code 2."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Location:
+    """Where in an input file something is; line and column are 1-based (0 = unknown)."""
+
+    file: str
+    line: int = 0
+    col: int = 0
+
+    def __str__(self) -> str:
+        if self.line:
+            return f"{self.file}:{self.line}:{self.col or 1}"
+        return self.file
+
+
+class InputError(Exception):
+    """Bad user input (a file, a command-line value, a laser scan). Printed as one line."""
+
+    def __init__(self, location: Location | str, message: str) -> None:
+        self.location = location if isinstance(location, Location) else Location(location)
+        self.message = message
+        super().__init__(f"{self.location}: {message}")
+
+
+class InputErrors(Exception):
+    """Several input errors found in one pass (``pico-fsm check`` reports them all)."""
+
+    def __init__(self, errors: list[InputError]) -> None:
+        self.errors = errors
+        super().__init__("\n".join(str(e) for e in errors))

@@ -1,0 +1,1 @@
+"""YAML machines interpreted by transitions: loading, validation, registries, building, diagrams."""

@@ -1,0 +1,116 @@
+"""The messages between stages: the seed's ROS topics, typed, small and frozen.
+
+    sim.laser ──LaserScan──▶ perception ──Extrema──▶ behaviour.crossings ──Situation──▶ FSM
+    FSM (active controller) ──Twist──▶ sim.world
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+Directions = ("right", "ahead", "left", "back")
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A planar pose in the map frame: metres and radians (yaw counter-clockwise from +x)."""
+
+    x: float
+    y: float
+    yaw: float
+
+
+@dataclass(frozen=True)
+class Twist:
+    """A velocity command in the robot frame (ROS ``cmd_vel``): m/s and rad/s."""
+
+    linear_x: float = 0.0
+    angular_z: float = 0.0
+    linear_y: float = 0.0  # only honoured by a holonomic base
+
+
+STOP = Twist()
+
+
+@dataclass(frozen=True, eq=False)
+class LaserScan:
+    """One sweep in the ROS ``sensor_msgs/LaserScan`` convention.
+
+    ``ranges[i]`` is the distance along the beam at ``angle_min + i * angle_increment`` (radians,
+    0 = straight ahead, positive = left). Index geometry is always derived from these fields, never
+    assumed (a 1081-beam 270° Hokuyo and a 1000-beam ±2 rad scanner both work).
+    """
+
+    ranges: np.ndarray  # metres, shape (n,)
+    angle_min: float  # rad
+    angle_increment: float  # rad
+    range_min: float  # m
+    range_max: float  # m
+    stamp: float = 0.0  # simulated seconds
+
+    @property
+    def size(self) -> int:
+        return int(self.ranges.shape[0])
+
+    @property
+    def angles(self) -> np.ndarray:
+        return self.angle_min + self.angle_increment * np.arange(self.size)
+
+    def index_of(self, angle: float) -> int:
+        """The beam index closest to ``angle`` (rad), clipped to the scan."""
+        i = round((angle - self.angle_min) / self.angle_increment)
+        return int(min(max(i, 0), self.size - 1))
+
+    def angle_of(self, index: int | float) -> float:
+        return float(self.angle_min + self.angle_increment * index)
+
+
+@dataclass(frozen=True)
+class Extremum:
+    """A local minimum or maximum of the averaged scan."""
+
+    index: int
+    angle: float  # rad, 0 ahead, + left
+    distance: float  # m
+
+    @property
+    def angle_deg(self) -> float:
+        return math.degrees(self.angle)
+
+
+@dataclass(frozen=True, eq=False)
+class Extrema:
+    """Output of the Determine Position node."""
+
+    minima: tuple[Extremum, ...]
+    maxima: tuple[Extremum, ...]
+    stamp: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Percept:
+    """What the behaviour sees at one tick: perception output plus odometry."""
+
+    t: float  # simulated seconds
+    extrema: Extrema
+    ranges: np.ndarray  # smoothed and averaged ranges, m
+    angles: np.ndarray  # rad per index
+    odometry: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0.0))  # noisy estimate
+
+
+@dataclass(frozen=True)
+class Situation:
+    """Output of the Detect Crossing node for one tick.
+
+    ``crossing`` names the pattern in ``machines/crossings.yaml`` that matches (None: none does);
+    ``openings`` are the open directions among right/ahead/left/back; ``code`` is the mapper's
+    ``[current, right, ahead, left]`` for that crossing type.
+    """
+
+    crossing: str | None = None
+    openings: frozenset[str] = frozenset()
+    at_centre: bool = False
+    code: tuple[int, int, int, int] | None = None

@@ -1,0 +1,1 @@
+"""The seed's perception nodes: Smoothing, Averaging, Determine Position (extrema)."""

@@ -1,0 +1,1 @@
+"""Pictures: scans, perception plots, trajectories, animations."""
