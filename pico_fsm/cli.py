@@ -25,7 +25,7 @@ def _command_names() -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pico-fsm", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="pico-fsm", description="A simulated PICO robot solving mazes with behaviour declared in YAML.")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="-v info, -vv debug")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in _command_names():

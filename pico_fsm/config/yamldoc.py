@@ -74,6 +74,8 @@ def _to_python(node: yaml.Node, path: PathKey, marks: dict, file: str) -> Any:
                     f"duplicate key '{key}'",
                 )
             out[key] = _to_python(value_node, (*path, key), marks, file)
+            # Point at the key, not its value: "unknown key" and "wrong type" both read best there.
+            marks[(*path, key)] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
         return out
     if isinstance(node, yaml.SequenceNode):
         return [_to_python(v, (*path, i), marks, file) for i, v in enumerate(node.value)]
