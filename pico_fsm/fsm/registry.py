@@ -20,7 +20,7 @@ import inspect
 import typing
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NewType
 
 KINDS = ("condition", "action", "controller")
 
@@ -32,6 +32,11 @@ class Entry:
     fn: Callable[..., Any]
     params: dict[str, tuple[Any, Any]]  # name -> (type, default or inspect.Parameter.empty)
     doc: str
+
+
+# A parameter annotated ``StateName`` names a state of the machine: the loader checks it exists
+# (relative to the declaring file, like transition sources) and passes the full nested name.
+StateName = NewType("StateName", str)
 
 
 _REGISTRY: dict[str, dict[str, Entry]] = {k: {} for k in KINDS}
@@ -68,8 +73,16 @@ def controller(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
 
 
 def _load_builtin() -> None:
-    # Importing the behaviour package registers the bundled conditions, actions and controllers.
-    import pico_fsm.behaviour.library  # noqa: F401
+    # Importing these registers the bundled conditions, actions and controllers: the machine-level
+    # ones (fsm.builtins) and the behaviour library. A missing library (a stripped-down install)
+    # leaves only the builtins; any other import error is a real bug and propagates.
+    import pico_fsm.fsm.builtins  # noqa: F401
+
+    try:
+        import pico_fsm.behaviour.library  # noqa: F401
+    except ModuleNotFoundError as exc:
+        if exc.name != "pico_fsm.behaviour.library":
+            raise
 
 
 def entries(kind: str) -> dict[str, Entry]:

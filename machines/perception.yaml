@@ -1,0 +1,40 @@
+# Perception: the seed's Smoothing, Averaging and Determine Position nodes.
+# Override one value for a run with  --set perception.<section>.<key>=VALUE
+# Angular windows are full widths in degrees, centred, converted to an odd number of samples
+# from the scan's angle_increment (2*round(width/2/increment) + 1), so the same file works for
+# the 1081-beam 0.25° Hokuyo and a 1000-beam ±2 rad scanner.
+
+smoothing:
+  # Moving average per scan with a variable window. At close range the beams are dense on the
+  # wall and noise makes the minima jump with small windows, so close readings get the LARGE
+  # window; far away a beam covers much wall and a large window smears corners, so far readings
+  # get the small one. Between the band edges the size changes linearly (d = the reading at the
+  # window's centre). Swap the two sizes to make the window grow with distance instead.
+  window_near_deg: 25.0   # d <= band_near_m: 101 samples at 0.25° (the seed's largest)
+  window_far_deg: 5.0     # d >= band_far_m: 21 samples at 0.25° (the seed's smallest)
+  band_near_m: 0.3        # 0.3 m x 25° and 1.5 m x 5° cover about the same length of wall
+  band_far_m: 1.5
+  # The real Hokuyo reads between 0 and the true distance in its first/last ~20 beams at close
+  # range; the seed ignores them always (and never fewer than 20 on the real robot).
+  ignore_first: 20        # samples
+  ignore_last: 20         # samples
+  body_threshold_m: 0.15  # readings below this are PICO's own body: masked, never a minimum
+
+averaging:
+  # Index-wise combination of the last N smoothed scans. The seed takes the mean, which keeps
+  # the minima steadiest under the laser's Gaussian noise; the median makes a single-scan
+  # disturbance (a dust particle) unable to create or move a minimum (with 3 or more scans), at
+  # the price of a little more jitter. More scans: steadier minima, but more lag while turning
+  # (5 scans = 0.125 s at 40 Hz).
+  scans: 5                # time steps
+  method: mean            # mean | median
+
+extrema:
+  # A point is a minimum (maximum) when it is the lowest (highest) valid value in a constant
+  # window centred on it, with valid neighbours on both sides; candidates within half a window
+  # of each other are one plateau and count once (its middle).
+  window_deg: 20.0        # 81 samples at 0.25°
+  # Values this close count as equal: a flat stretch (a wall seen square on, open space at
+  # range_max) is one extremum at its middle instead of one wherever the noise dips.
+  plateau_tolerance_m: 0.001
+  min_prominence_m: 0.0   # drop extrema shallower than this; 0 keeps all

@@ -1,0 +1,49 @@
+# PICO and its simulated Hokuyo UTM-30LX. Override one value for a run with
+# --set robot.<section>.<key>=VALUE (e.g. --set robot.noise.enabled=false).
+robot:
+  footprint_diameter_m: 0.4     # PICO is simulated as a disc
+  max_linear_mps: 0.5           # speed cap along the heading (and sideways when holonomic)
+  max_angular_rps: 1.2          # yaw-rate cap
+  max_linear_accel_mps2: 1.0    # how fast the commanded speed is reached
+  max_angular_accel_rps2: 4.0
+  holonomic: false              # true: linear_y of a Twist is honoured too
+  mass_kg: 20.0                 # only matters in contacts with the (static, immovable) walls
+
+laser:
+  beams: 1081                   # index 540 is straight ahead
+  angle_min_deg: -135.0         # first beam, 0 = ahead, + = left
+  angle_increment_deg: 0.25
+  range_min_m: 0.1
+  range_max_m: 30.0             # beams that hit nothing read this
+  rate_hz: 40.0                 # one scan per behaviour tick
+  mount_offset_m: 0.0           # laser origin forward of the robot centre
+
+noise:
+  enabled: true                 # false: exact ranges (clamped), no artefacts, no dust
+  range_sigma_m: 0.01           # Gaussian range noise (the Hokuyo's +-30 mm is ~3 sigma)
+  body_artefact: true           # the real PICO's first/last beams see its own body
+  body_beams: 20                # how many beams at each end of the scan are affected
+  body_close_m: 0.5             # true distance below this: reads uniformly in [0, true]
+  body_reading_m: 0.15          # otherwise the beam reads the body: uniformly below this
+  dust_probability: 0.02        # chance per scan of one dust burst
+  dust_beams: 6                 # adjacent beams blocked by one particle
+  dust_min_m: 0.15              # a particle floats this far ...
+  dust_max_m: 0.6               # ... to this far from the laser
+
+physics:
+  steps_per_second: 200         # pymunk substeps per simulated second; a tick is 1/rate_hz
+  iterations: 30                # solver iterations per substep
+  collision_slop_m: 0.0005      # allowed overlap before the solver pushes apart
+
+odometry:
+  enabled: true                 # false: odometry equals ground truth
+  linear_sigma: 0.01            # relative error per substep on the distance driven
+  angular_sigma: 0.01           # relative error per substep on the angle turned
+  linear_bias: 0.002            # systematic relative error (wheel radius not quite right)
+  angular_bias: -0.003          # systematic relative error (wheel base not quite right)
+
+teleop:
+  forward_mps: 1.0              # W (the seed's value; capped by robot.max_linear_mps)
+  backward_mps: -0.5            # S
+  turn_rps: 0.5                 # A turns left at this rate, D right
+  seconds_per_key: 0.2          # simulated time advanced per keystroke

@@ -1,0 +1,127 @@
+"""The named actions: they write ``pico.memory`` (and tell the Mapper what happened)."""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any
+
+from pico_fsm.behaviour.geometry import HALF_PI, near_minima, nearest_to_angle, opposite_pair
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.strategies import SIDES, make_strategy
+from pico_fsm.fsm.registry import action
+
+log = logging.getLogger(__name__)
+
+RNG_KEY = "rng"  # memory.extra: the run's seeded numpy Generator (set by the runtime)
+STRATEGY_KEY = "strategy:"  # memory.extra prefix: strategy objects used without a mapper
+
+
+@action("remember_width")
+def remember_width(
+    pico: Pico,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    side_window_deg: float = 50.0,
+) -> None:
+    """Store the corridor width d_left + d_right (for one-wall centring in Enter Crossing).
+
+    From the wall pair ~180° apart when there is one; else (the pair just broke up at the mouth
+    of a crossing) from the lateral distances d·|sin θ| of the minima nearest ±90° on each side,
+    which a corner minimum still gives exactly. Unchanged when neither side has a minimum.
+    """
+    if pico.percept is None:
+        return
+    minima = near_minima(pico.percept.extrema.minima, max_distance_m)
+    pair = opposite_pair(minima, math.radians(angle_tolerance_deg))
+    if pair is not None:
+        pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
+        return
+    window = math.radians(side_window_deg)
+    left = nearest_to_angle(minima, HALF_PI, window)
+    right = nearest_to_angle(minima, -HALF_PI, window)
+    if left is not None and right is not None:
+        lateral = [abs(m.distance * math.sin(m.angle)) for m in (left, right)]
+        pico.memory.corridor_width_m = lateral[0] + lateral[1]
+
+
+@action("record_crossing")
+def record_crossing(pico: Pico) -> None:
+    """Store the matched crossing type (for the turn-complete rules and the run's log)."""
+    pico.memory.crossing = pico.situation.crossing
+
+
+def _choosable(pico: Pico) -> list[str]:
+    return [d for d in SIDES if d in pico.situation.openings]
+
+
+def _rng(pico: Pico) -> Any:
+    return pico.memory.extra.get(RNG_KEY)
+
+
+def _by_strategy(pico: Pico, strategy: str, options: list[str]) -> str:
+    key = STRATEGY_KEY + strategy
+    chooser = pico.memory.extra.get(key)
+    if chooser is None:
+        chooser = make_strategy(strategy, _rng(pico))
+        pico.memory.extra[key] = chooser
+    choice = chooser.choose(options)
+    chooser.taken(choice)
+    return choice
+
+
+def _odometry(pico: Pico) -> tuple[tuple[float, float], float]:
+    if pico.percept is None:
+        return (0.0, 0.0), 0.0
+    pose = pico.percept.odometry
+    return (pose.x, pose.y), pose.yaw
+
+
+@action("choose_direction")
+def choose_direction(pico: Pico, strategy: str = "right_first") -> None:
+    """Choose the way out of this crossing (memory.turn_choice) by the Mapper, or by the strategy.
+
+    With a Mapper: the crossing is reported (``arrive``), the Mapper chooses among the unexplored
+    openings (or backtracks), and the choice is reported at once (``turned``) — its node is
+    rewritten in the new frame. Without one: the strategy picks among the openings. A dead end
+    (only "back" open) is ``turn_back``. Strategies: right_first, left_first, straight_first,
+    balanced, random (the run's seeded Generator).
+    """
+    options = _choosable(pico)
+    code = pico.situation.code
+    if not options and "back" in pico.situation.openings:
+        turn_back(pico)
+        return
+    mapper = pico.mapper
+    if mapper is not None and code is not None:
+        xy, yaw = _odometry(pico)
+        mapper.arrive(code, xy, heading_rad=yaw)
+        choice = mapper.choose(strategy)
+        mapper.turned(choice)
+    elif options:
+        choice = _by_strategy(pico, strategy, options)
+    else:
+        choice = "back"
+    pico.memory.turn_choice = choice
+    log.debug("t=%.3f choose %s at %s %s", pico.t, choice, pico.situation.crossing, options)
+
+
+@action("start_turn")
+def start_turn(pico: Pico) -> None:
+    """Store the odometry yaw at the start of the turn (turn_in_place, turn_complete read it)."""
+    pico.memory.turn_start_yaw = _odometry(pico)[1]
+
+
+@action("turn_back")
+def turn_back(pico: Pico) -> None:
+    """Dead end: choose "back" and tell the Mapper (its branch becomes a dead end)."""
+    pico.memory.turn_choice = "back"
+    if pico.mapper is not None:
+        xy, yaw = _odometry(pico)
+        pico.mapper.dead_end(xy, heading_rad=yaw)
+
+
+@action("mark_state_entry")
+def mark_state_entry(pico: Pico) -> None:
+    """Store the simulated time the state was entered (the runtime also does it on every entry)."""
+    pico.memory.state_entered_t = pico.t

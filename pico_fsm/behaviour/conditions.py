@@ -1,0 +1,144 @@
+"""The named conditions of Drive Safe and Decision Making: pure reads of ``pico``.
+
+(The one exception is ``stuck``, which keeps its progress reference point in ``pico.memory``;
+it is idempotent within a tick.)
+"""
+
+from __future__ import annotations
+
+import math
+
+from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turned_rad
+from pico_fsm.behaviour.geometry import near_minima, opposite_pair, wrap_angle
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.fsm.registry import condition
+
+PROGRESS_YAW = "progress_yaw"  # memory.extra: odometry yaw at the last progress (stuck)
+
+
+def _between(pico: Pico, angle_tolerance_deg: float, max_distance_m: float) -> bool:
+    if pico.percept is None:
+        return False
+    minima = near_minima(pico.percept.extrema.minima, max_distance_m)
+    return opposite_pair(minima, math.radians(angle_tolerance_deg)) is not None
+
+
+@condition("between_walls")
+def between_walls(pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0) -> bool:
+    """Two minima within max_distance, one left one right, 180° ± tolerance apart (between walls)."""
+    return _between(pico, angle_tolerance_deg, max_distance_m)
+
+
+@condition("entering_crossing")
+def entering_crossing(
+    pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0
+) -> bool:
+    """No left/right minimum pair 180° ± tolerance apart any more: PICO enters a crossing."""
+    return pico.percept is not None and not _between(pico, angle_tolerance_deg, max_distance_m)
+
+
+@condition("wall_too_close")
+def wall_too_close(pico: Pico, safety_distance_m: float = 0.25) -> bool:
+    """Some minimum is closer than the safety distance (go to Safety Driving)."""
+    if pico.percept is None:
+        return False
+    return any(m.distance < safety_distance_m for m in pico.percept.extrema.minima)
+
+
+@condition("clear_of_walls")
+def clear_of_walls(pico: Pico, release_distance_m: float = 0.3) -> bool:
+    """Every minimum is farther than the release distance (hysteresis above the safety one)."""
+    if pico.percept is None:
+        return False
+    return all(m.distance > release_distance_m for m in pico.percept.extrema.minima)
+
+
+@condition("at_crossing_centre")
+def at_crossing_centre(pico: Pico) -> bool:
+    """PICO is in the middle of a crossing (the pattern's centre rules hold)."""
+    return pico.situation.crossing is not None and pico.situation.at_centre
+
+
+@condition("dead_end")
+def dead_end(pico: Pico, pattern: str = "dead_end") -> bool:
+    """The situation is the dead-end pattern at its centre (walls ahead, left and right)."""
+    return pico.situation.crossing == pattern and pico.situation.at_centre
+
+
+@condition("open_space")
+def open_space(pico: Pico, pattern: str = "open_space") -> bool:
+    """PICO sees open space: the exit pattern of crossings.yaml matches (finished)."""
+    return pico.situation.crossing == pattern
+
+
+@condition("turn_complete")
+def turn_complete(pico: Pico, min_fraction: float = 0.6, max_overshoot_deg: float = 30.0) -> bool:
+    """The minima are in the crossing's turn-complete regions for the chosen direction.
+
+    Only once odometry says ``min_fraction`` of the turn is done (some views look the same before
+    and after a turn); and always once the turn exceeds its target by ``max_overshoot_deg``, so a
+    missed detection cannot spin PICO for ever. A crossing without rules for the choice ends the
+    turn by odometry at its target.
+    """
+    choice = pico.memory.turn_choice
+    target = abs(TURN_TARGET_RAD.get(choice or "ahead", 0.0))
+    if target == 0.0 or pico.percept is None:
+        return True
+    turned = turned_rad(pico)
+    if turned >= target + math.radians(max_overshoot_deg):
+        return True
+    if turned < min_fraction * target:
+        return False
+    patterns = pico.crossings
+    crossing = pico.memory.crossing
+    if patterns is None or not patterns.has_turn_rules(crossing, choice):
+        return turned >= target
+    return bool(
+        patterns.turn_complete(pico.percept, crossing, choice, pico.memory.corridor_width_m)
+    )
+
+
+@condition("going_ahead")
+def going_ahead(pico: Pico) -> bool:
+    """The direction chosen at the crossing is ahead: no turn needed."""
+    return pico.memory.turn_choice == "ahead"
+
+
+@condition("choice_is")
+def choice_is(pico: Pico, direction: str = "left") -> bool:
+    """The direction chosen at the crossing is ``direction`` (right / ahead / left / back)."""
+    return pico.memory.turn_choice == direction
+
+
+@condition("time_in_state_over")
+def time_in_state_over(pico: Pico, seconds: float = 1.0) -> bool:
+    """More than ``seconds`` of simulated time since the active state was entered."""
+    return pico.t - pico.memory.state_entered_t > seconds
+
+
+@condition("stuck")
+def stuck(
+    pico: Pico, window_s: float = 5.0, min_progress_m: float = 0.05, min_turn_deg: float = 10.0
+) -> bool:
+    """No progress for ``window_s`` simulated seconds: moved less than ``min_progress_m`` and
+    turned less than ``min_turn_deg`` (odometry) since the last progress."""
+    if pico.percept is None:
+        return False
+    mem = pico.memory
+    pose = pico.percept.odometry
+    yaw0 = float(mem.extra.get(PROGRESS_YAW, pose.yaw))
+    moved = math.dist((pose.x, pose.y), mem.last_progress_xy) >= min_progress_m
+    turned = abs(wrap_angle(pose.yaw - yaw0)) >= math.radians(min_turn_deg)
+    if moved or turned or pico.t < mem.last_progress_t or PROGRESS_YAW not in mem.extra:
+        # Progress (or a new episode): restart the window from here.
+        mem.last_progress_xy = (pose.x, pose.y)
+        mem.last_progress_t = pico.t
+        mem.extra[PROGRESS_YAW] = pose.yaw
+        return False
+    return pico.t - mem.last_progress_t > window_s
+
+
+@condition("time_limit")
+def time_limit(pico: Pico, max_time_s: float = 600.0) -> bool:
+    """The overall simulated-time limit is reached."""
+    return pico.t >= max_time_s

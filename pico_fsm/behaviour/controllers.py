@@ -1,0 +1,240 @@
+"""The seed's Drive Safe node: one controller per state, each a pure function of ``pico``.
+
+Sign conventions: ``angular_z`` > 0 turns left (counter-clockwise); the offset p is how far PICO
+is to the right of the path's middle, the heading ψ its yaw relative to the path (+ left); see
+:mod:`pico_fsm.behaviour.geometry`. Every law below is ω = K·(ψ_desired − ψ), with
+ψ_desired = asin(βp/√(1+β²p²)) (the seed's exponential decay towards the middle).
+
+Why these default gains (Normal Driving): linearised, p'' + K p' + vKβ p = 0, critically damped
+at K = 4vβ. With v = 0.3 m/s and β = 1.5 /m that is K = 1.8; K = 3.0 is well over-damped (no
+overshoot) while K·τ stays far below 1/e for the ≈ 0.06 s lag of the 5-scan averaging, so the
+delayed heading loop does not ring either. tests/test_behaviour_controllers.py checks it in
+closed loop.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pico_fsm.behaviour.geometry import (
+    HALF_PI,
+    closest,
+    corridor_state,
+    desired_heading,
+    minima_in,
+    near_minima,
+    nearest_to_angle,
+    one_wall_state,
+    opposite_pair,
+    pair_state,
+    wrap_angle,
+)
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.fsm.registry import controller
+from pico_fsm.messages import STOP, Extremum, Twist
+
+# The direction of each choice as a turn on the spot; "back" turns counter-clockwise.
+TURN_TARGET_RAD = {"ahead": 0.0, "left": HALF_PI, "right": -HALF_PI, "back": math.pi}
+
+
+def _clip(value: float, limit: float) -> float:
+    return max(-limit, min(limit, value))
+
+
+def _minima(pico: Pico, max_distance_m: float) -> tuple[Extremum, ...]:
+    if pico.percept is None:
+        return ()
+    return near_minima(pico.percept.extrema.minima, max_distance_m)
+
+
+def steer(
+    offset_m: float, heading_rad: float, beta: float, gain: float, max_heading_deg: float
+) -> float:
+    """ω (rad/s, uncapped) that brings PICO to the middle of the path: K·(ψ_desired − ψ)."""
+    return gain * (desired_heading(offset_m, beta, math.radians(max_heading_deg)) - heading_rad)
+
+
+def drive(omega: float, speed_mps: float, max_angular_rps: float, slow_down: float) -> Twist:
+    """Cap ω and slow down while turning hard (``slow_down`` of the speed at full ω)."""
+    w = _clip(omega, max_angular_rps)
+    share = abs(w) / max_angular_rps if max_angular_rps > 0.0 else 0.0
+    return Twist(linear_x=max(0.0, speed_mps * (1.0 - slow_down * share)), angular_z=w)
+
+
+def turned_rad(pico: Pico) -> float:
+    """How far PICO has turned since ``start_turn``, in the direction of the chosen turn (rad).
+
+    Odometry yaw is wrapped; the result lies in [−60°, 300°) so a small wobble the wrong way at
+    the start is not read as a nearly full turn.
+    """
+    start = pico.memory.turn_start_yaw
+    if start is None or pico.percept is None:
+        return 0.0
+    sign = -1.0 if pico.memory.turn_choice == "right" else 1.0
+    diff = sign * wrap_angle(pico.percept.odometry.yaw - start)
+    lead = math.radians(60.0)
+    return (diff + lead) % (2.0 * math.pi) - lead
+
+
+def corner_pair(
+    minima: tuple[Extremum, ...], corner_min_deg: float, corner_max_deg: float
+) -> tuple[Extremum, Extremum] | None:
+    """The nearest minimum ahead-left and ahead-right (the seed's "two front minima")."""
+    lo, hi = math.radians(corner_min_deg), math.radians(corner_max_deg)
+    left = closest(minima_in(minima, lo, hi))
+    right = closest(minima_in(minima, -hi, -lo))
+    return (left, right) if left is not None and right is not None else None
+
+
+@controller("follow_corridor")
+def follow_corridor(
+    pico: Pico,
+    beta: float = 1.5,
+    gain: float = 3.0,
+    speed_mps: float = 0.3,
+    max_angular_rps: float = 1.0,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    max_heading_deg: float = 30.0,
+    slow_down: float = 0.5,
+) -> Twist:
+    """Normal Driving: centre between the two walls ~180° apart (the seed's exponential decay).
+
+    beta (1/m) sets how fast the offset decays per metre driven, gain (1/s) how hard the heading
+    follows; without a wall pair PICO drives straight on, slowly.
+    """
+    pair = opposite_pair(_minima(pico, max_distance_m), math.radians(angle_tolerance_deg))
+    if pair is None:
+        return Twist(linear_x=0.5 * speed_mps)
+    _, offset, heading = corridor_state(*pair)
+    return drive(steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down)
+
+
+@controller("enter_crossing")
+def enter_crossing(
+    pico: Pico,
+    beta: float = 1.5,
+    gain: float = 3.0,
+    speed_mps: float = 0.2,
+    max_angular_rps: float = 0.8,
+    max_distance_m: float = 1.2,
+    front_window_deg: float = 15.0,
+    side_window_deg: float = 20.0,
+    corner_min_deg: float = 10.0,
+    corner_max_deg: float = 80.0,
+    default_width_m: float = 1.0,
+    max_heading_deg: float = 30.0,
+    slow_down: float = 0.5,
+) -> Twist:
+    """Enter Crossing: drive straight into the middle of the crossing (the seed's three cases).
+
+    Wall ahead (a minimum near 0°): keep it at 0°. One side wall only (near ±90°): centre on it
+    with the remembered corridor width. Otherwise: centre between the two front corner minima.
+    """
+    minima = _minima(pico, max_distance_m)
+    front = nearest_to_angle(minima, 0.0, math.radians(front_window_deg))
+    if front is not None:
+        return drive(gain * front.angle, speed_mps, max_angular_rps, slow_down)
+    window = math.radians(side_window_deg)
+    left = nearest_to_angle(minima, HALF_PI, window)
+    right = nearest_to_angle(minima, -HALF_PI, window)
+    if left is not None and right is not None:  # keep the one closer to square: the real wall
+        if abs(left.angle - HALF_PI) <= abs(right.angle + HALF_PI):
+            right = None
+        else:
+            left = None
+    width = pico.memory.corridor_width_m or default_width_m
+    if right is not None:
+        offset, heading = one_wall_state(right, "right", width)
+    elif left is not None:
+        offset, heading = one_wall_state(left, "left", width)
+    else:
+        corners = corner_pair(minima, corner_min_deg, corner_max_deg)
+        if corners is None:
+            return Twist(linear_x=speed_mps)
+        offset, heading = pair_state(*corners)
+    return drive(steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down)
+
+
+@controller("turn_in_place")
+def turn_in_place(
+    pico: Pico,
+    angular_speed_rps: float = 0.8,
+    min_angular_rps: float = 0.25,
+    slow_within_deg: float = 25.0,
+) -> Twist:
+    """Turn on the spot towards the chosen direction (Drive 0): left, right, or back (180° ccw).
+
+    Slows down over the last ``slow_within_deg`` of the odometry target so the (lagging)
+    turn-complete minima are not overshot; never below ``min_angular_rps`` until the turn-complete
+    condition ends the state.
+    """
+    choice = pico.memory.turn_choice
+    target = TURN_TARGET_RAD.get(choice or "ahead", 0.0)
+    if target == 0.0:
+        return STOP
+    remaining = abs(target) - turned_rad(pico)
+    ramp = max(0.0, remaining) / math.radians(slow_within_deg) if slow_within_deg > 0 else 1.0
+    speed = max(min_angular_rps, min(angular_speed_rps, angular_speed_rps * ramp))
+    return Twist(angular_z=math.copysign(speed, target))
+
+
+@controller("exit_crossing")
+def exit_crossing(
+    pico: Pico,
+    beta: float = 1.5,
+    gain: float = 2.0,
+    speed_mps: float = 0.2,
+    max_angular_rps: float = 0.8,
+    max_distance_m: float = 1.2,
+    side_window_deg: float = 20.0,
+    corner_min_deg: float = 10.0,
+    corner_max_deg: float = 80.0,
+    max_heading_deg: float = 30.0,
+    slow_down: float = 0.5,
+) -> Twist:
+    """Exit Crossing: drive straight out into the new path after the turn.
+
+    Two front corner minima (near ±45°): centre between them. Else a wall minimum near −90° or
+    +90°: keep it there (heading only: the new path's width is unknown). Else straight on.
+    """
+    minima = _minima(pico, max_distance_m)
+    corners = corner_pair(minima, corner_min_deg, corner_max_deg)
+    if corners is not None:
+        offset, heading = pair_state(*corners)
+        omega = steer(offset, heading, beta, gain, max_heading_deg)
+        return drive(omega, speed_mps, max_angular_rps, slow_down)
+    window = math.radians(side_window_deg)
+    left = nearest_to_angle(minima, HALF_PI, window)
+    right = nearest_to_angle(minima, -HALF_PI, window)
+    walls = [(m.angle - HALF_PI, m) for m in (left,) if m is not None]
+    walls += [(m.angle + HALF_PI, m) for m in (right,) if m is not None]
+    if not walls:
+        return Twist(linear_x=speed_mps)
+    error, _ = min(walls, key=lambda e: abs(e[0]))  # the wall closest to square
+    return drive(gain * error, speed_mps, max_angular_rps, slow_down)
+
+
+@controller("safety_escape")
+def safety_escape(
+    pico: Pico,
+    speed_mps: float = 0.05,
+    angular_rps: float = 0.4,
+    max_distance_m: float = 1.0,
+) -> Twist:
+    """Safety Driving: creep away from the closest minimum, turning away from it.
+
+    Linear speed −v·cos θ moves away along the heading (back off from a wall ahead, forward from
+    one behind); ω = −ω_max·sin θ turns the nose away from a wall on either side.
+    """
+    nearest = closest(_minima(pico, max_distance_m))
+    if nearest is None:
+        return STOP
+    theta = nearest.angle
+    return Twist(linear_x=-speed_mps * math.cos(theta), angular_z=-angular_rps * math.sin(theta))
+
+
+@controller("stop")
+def stop(pico: Pico) -> Twist:
+    """Stand still (zero twist)."""
+    return STOP

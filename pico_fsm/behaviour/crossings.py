@@ -1,0 +1,260 @@
+"""The seed's Detect Crossing node: crossing-type patterns from ``machines/crossings.yaml``.
+
+    patterns = CrossingPatterns.load(MACHINES_DIR / "crossings.yaml")
+    situation = patterns.match(percept, corridor_width_m=pico.memory.corridor_width_m)
+    patterns.turn_complete(percept, "t_crossing", "left", corridor_width_m=...)
+
+Each pattern is a list of *rules* over angular regions (degrees, 0 ahead, + left), tried in the
+file's order; the first pattern whose ``match`` rules all hold is the situation. Its ``centre``
+rules say when PICO is in the middle of the crossing, and ``turn_complete`` holds one rule list per
+choice. One generic matcher: adding a crossing type is a YAML edit.
+
+Rule kinds (one per rule):
+
+- ``minimum: [lo, hi]`` — some minimum of the averaged scan lies in the region, at a distance in
+  ``distance`` (× corridor width). ``no_minimum`` — none does. These are the seed's rules.
+- ``free: [lo, hi]`` — at least ``fraction`` of the beams in the sector read farther than
+  ``beyond`` × width: an opening. ``blocked`` — at least ``fraction`` read within ``within`` ×
+  width: a wall.
+
+Why free space for openings: the seed told crossing types apart by the positions of the minima
+alone, but the corner minima of a side opening sit at ±135° in the middle of a crossing — at the
+edge of the field of view — and far walls seen through an opening also make minima. A sector of
+long averaged ranges is an unambiguous opening, so the *type* is told by free/blocked sectors,
+while the *moments* (at the centre, turn complete) use the minima, which move fast and precisely.
+
+Distances are relative to the corridor width PICO remembered (``remember_width``), so one file
+serves 0.8 m and 1.2 m corridors; until one is known, ``defaults.corridor_width_m`` stands in.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from pico_fsm.config import Doc, Override, apply_overrides, build, load_yaml
+from pico_fsm.behaviour.geometry import fraction_beyond, fraction_within, minima_in
+from pico_fsm.messages import Directions, Percept, Situation
+
+Direction = Literal["right", "ahead", "left", "back"]
+RULE_KINDS = ("minimum", "no_minimum", "free", "blocked")
+HOKUYO_FOV_RAD = (-math.radians(135.0), math.radians(135.0))
+
+
+@dataclass(frozen=True)
+class Defaults:
+    corridor_width_m: float = field(default=1.0, metadata={"min": 0.1})  # until one is measured
+    free_beyond: float = field(default=1.0, metadata={"min": 0.0})  # × width
+    blocked_within: float = field(default=1.0, metadata={"min": 0.0})  # × width
+    fraction: float = field(default=0.9, metadata={"min": 0.0, "max": 1.0})  # of a sector's beams
+    minimum_distance: tuple[float, float] = (0.0, 1.2)  # × width: the minima a rule considers
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One condition on a region of the scan; exactly one of the four kinds is given."""
+
+    minimum: tuple[float, float] | None = None  # deg
+    no_minimum: tuple[float, float] | None = None  # deg
+    free: tuple[float, float] | None = None  # deg
+    blocked: tuple[float, float] | None = None  # deg
+    distance: tuple[float, float] | None = None  # × width, for minimum / no_minimum
+    beyond: float | None = field(default=None, metadata={"min": 0.0})  # × width, for free
+    within: float | None = field(default=None, metadata={"min": 0.0})  # × width, for blocked
+    fraction: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
+
+    @property
+    def kind(self) -> str:
+        return next(k for k in RULE_KINDS if getattr(self, k) is not None)
+
+    @property
+    def region_deg(self) -> tuple[float, float]:
+        region = getattr(self, self.kind)
+        assert region is not None
+        return region
+
+
+@dataclass(frozen=True)
+class Pattern:
+    name: str
+    openings: tuple[Direction, ...]  # the ways out, in the robot's frame on arrival
+    code: tuple[int, int, int, int] | None = None  # the mapper's [current, right, ahead, left]
+    crossing: bool = True  # false: not a decision point (corridor, open space)
+    match: tuple[Rule, ...] = ()
+    centre: tuple[Rule, ...] = ()  # empty: never "at the centre"
+    turn_complete: dict[str, tuple[Rule, ...]] = field(default_factory=dict)  # choice -> rules
+
+
+@dataclass(frozen=True)
+class CrossingsFile:
+    defaults: Defaults = Defaults()
+    patterns: tuple[Pattern, ...] = ()
+
+
+def _check_rule(rule: Rule, doc: Doc, path: tuple, fov_deg: tuple[float, float]) -> None:
+    kinds = [k for k in RULE_KINDS if getattr(rule, k) is not None]
+    if len(kinds) != 1:
+        given = f"got {', '.join(kinds)}" if kinds else "got none"
+        raise doc.error(path, f"a rule needs exactly one of {', '.join(RULE_KINDS)} ({given})")
+    kind = kinds[0]
+    lo, hi = getattr(rule, kind)
+    where = (*path, kind)
+    if not lo < hi:
+        raise doc.error(where, f"region [{lo:g}, {hi:g}]: the first angle must be the smaller")
+    if lo < fov_deg[0] - 1e-9 or hi > fov_deg[1] + 1e-9:
+        raise doc.error(
+            where,
+            f"region [{lo:g}, {hi:g}]° lies outside the laser's field of view "
+            f"[{fov_deg[0]:g}, {fov_deg[1]:g}]°",
+        )
+    if rule.distance is not None:
+        if kind not in ("minimum", "no_minimum"):
+            raise doc.error((*path, "distance"), f"'distance' applies to minimum rules, not {kind}")
+        if not 0.0 <= rule.distance[0] <= rule.distance[1]:
+            raise doc.error((*path, "distance"), "distance must be [low, high] with 0 <= low <= high")
+    for key, kind_ok in (("beyond", "free"), ("within", "blocked")):
+        if getattr(rule, key) is not None and kind != kind_ok:
+            raise doc.error((*path, key), f"'{key}' applies to {kind_ok} rules, not {kind}")
+    if rule.fraction is not None and kind not in ("free", "blocked"):
+        raise doc.error((*path, "fraction"), f"'fraction' applies to free/blocked rules, not {kind}")
+
+
+def _check(spec: CrossingsFile, doc: Doc, fov_deg: tuple[float, float]) -> None:
+    if not spec.patterns:
+        raise doc.error(("patterns",) if "patterns" in (doc.data or {}) else (), "no patterns")
+    lo, hi = spec.defaults.minimum_distance
+    if not 0.0 <= lo <= hi:
+        raise doc.error(("defaults", "minimum_distance"), "must be [low, high], 0 <= low <= high")
+    seen: set[str] = set()
+    for i, p in enumerate(spec.patterns):
+        path = ("patterns", i)
+        if p.name in seen:
+            raise doc.error((*path, "name"), f"duplicate pattern '{p.name}'")
+        seen.add(p.name)
+        if not p.match:
+            raise doc.error(path, f"pattern '{p.name}' has no 'match' rules")
+        if p.code is not None and (p.code[0] != 3 or any(v not in (0, 1) for v in p.code[1:])):
+            raise doc.error((*path, "code"), "code is [3, right, ahead, left] with 0 wall, 1 open")
+        for section in ("match", "centre"):
+            for j, rule in enumerate(getattr(p, section)):
+                _check_rule(rule, doc, (*path, section, j), fov_deg)
+        for choice, rules in p.turn_complete.items():
+            where = (*path, "turn_complete", choice)
+            if choice not in Directions:
+                raise doc.error(where, f"unknown choice '{choice}'; expected one of {list(Directions)}")
+            if choice not in p.openings:
+                raise doc.error(where, f"'{choice}' is not among the openings of '{p.name}'")
+            for j, rule in enumerate(rules):
+                _check_rule(rule, doc, (*where, j), fov_deg)
+
+
+class CrossingPatterns:
+    """The loaded patterns and the one generic matcher over them."""
+
+    def __init__(self, spec: CrossingsFile, file: str = "<crossings>") -> None:
+        self.spec = spec
+        self.file = file
+        self._by_name = {p.name: p for p in spec.patterns}
+
+    @classmethod
+    def load(
+        cls,
+        path: str | Path,
+        overrides: Iterable[Override] = (),
+        fov_rad: tuple[float, float] = HOKUYO_FOV_RAD,
+    ) -> CrossingPatterns:
+        """Read and validate a crossings file. Raises InputError (file:line:col).
+
+        ``fov_rad`` is the laser's usable field of view (default the Hokuyo's ±135°): every
+        region must lie inside it, or it could never be seen.
+        """
+        doc = load_yaml(path)
+        apply_overrides(doc, list(overrides), Path(path).stem)
+        return cls.from_doc(doc, fov_rad)
+
+    @classmethod
+    def from_doc(cls, doc: Doc, fov_rad: tuple[float, float] = HOKUYO_FOV_RAD) -> CrossingPatterns:
+        spec = build(CrossingsFile, doc)
+        _check(spec, doc, (math.degrees(fov_rad[0]), math.degrees(fov_rad[1])))
+        return cls(spec, doc.file)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.spec.patterns)
+
+    def pattern(self, name: str) -> Pattern | None:
+        return self._by_name.get(name)
+
+    def width(self, corridor_width_m: float | None) -> float:
+        if corridor_width_m is None or not corridor_width_m > 0.0:
+            return self.spec.defaults.corridor_width_m
+        return float(corridor_width_m)
+
+    def holds(self, rule: Rule, percept: Percept, width_m: float) -> bool:
+        """Whether one rule holds on this percept, distances scaled by ``width_m``."""
+        d = self.spec.defaults
+        lo, hi = (math.radians(a) for a in rule.region_deg)
+        kind = rule.kind
+        if kind in ("minimum", "no_minimum"):
+            dlo, dhi = rule.distance if rule.distance is not None else d.minimum_distance
+            found = minima_in(percept.extrema.minima, lo, hi, dlo * width_m, dhi * width_m)
+            return bool(found) == (kind == "minimum")
+        fraction = d.fraction if rule.fraction is None else rule.fraction
+        ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=-1.0)
+        angles = np.asarray(percept.angles, dtype=float)
+        if kind == "free":
+            beyond = d.free_beyond if rule.beyond is None else rule.beyond
+            return fraction_beyond(ranges, angles, lo, hi, beyond * width_m) >= fraction
+        within = d.blocked_within if rule.within is None else rule.within
+        ranges = np.where(ranges < 0.0, np.inf, ranges)  # NaN is not a wall either
+        return fraction_within(ranges, angles, lo, hi, within * width_m) >= fraction
+
+    def all_hold(self, rules: Sequence[Rule], percept: Percept, width_m: float) -> bool:
+        return all(self.holds(r, percept, width_m) for r in rules)
+
+    def match(self, percept: Percept, corridor_width_m: float | None = None) -> Situation:
+        """The first pattern whose ``match`` rules hold, as a Situation (empty if none does)."""
+        w = self.width(corridor_width_m)
+        for p in self.spec.patterns:
+            if self.all_hold(p.match, percept, w):
+                at_centre = p.crossing and bool(p.centre) and self.all_hold(p.centre, percept, w)
+                return Situation(
+                    crossing=p.name, openings=frozenset(p.openings), at_centre=at_centre, code=p.code
+                )
+        return Situation()
+
+    def has_turn_rules(self, crossing: str | None, choice: str | None) -> bool:
+        p = self._by_name.get(crossing or "")
+        return p is not None and bool(p.turn_complete.get(choice or ""))
+
+    def turn_complete(
+        self,
+        percept: Percept,
+        crossing: str | None,
+        choice: str | None,
+        corridor_width_m: float | None = None,
+    ) -> bool:
+        """The crossing's turn-complete rules for ``choice`` hold (False when it has none)."""
+        p = self._by_name.get(crossing or "")
+        rules = p.turn_complete.get(choice or "") if p is not None else None
+        if not rules:
+            return False
+        return self.all_hold(rules, percept, self.width(corridor_width_m))
+
+    def codes(self) -> Mapping[str, tuple[int, int, int, int] | None]:
+        return {p.name: p.code for p in self.spec.patterns}
+
+
+def usable_fov_rad(
+    angle_min: float, angle_increment: float, beams: int, ignore_first: int = 0, ignore_last: int = 0
+) -> tuple[float, float]:
+    """The field of view perception actually uses, from the scan geometry and ignored beams."""
+    return (
+        angle_min + angle_increment * ignore_first,
+        angle_min + angle_increment * (beams - 1 - ignore_last),
+    )

@@ -1,0 +1,160 @@
+"""Geometry on the Determine Position node's minima and the averaged ranges.
+
+Everything works in angles (``Extremum.angle``, rad, 0 ahead, + left), never in beam indices, so
+the same code serves the 1081-beam Hokuyo and a 1000-beam ±2 rad scanner.
+
+Conventions used by the controllers (the seed's Normal Driving figure):
+
+- ``offset`` p: how far PICO is to the RIGHT of the path's middle (the seed's posFromMiddle =
+  width/2 − d_right; left of the middle is negative).
+- ``heading`` ψ: PICO's yaw relative to the path's direction, + = turned left. The seed's
+  nettoAngle (θ_left + θ_right)/2, with θ_left − 90° and θ_right + 90° so that it is 0 when
+  parallel, equals −ψ.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from pico_fsm.messages import Extremum
+
+HALF_PI = 0.5 * math.pi
+
+
+def wrap_angle(a: float) -> float:
+    """``a`` wrapped into (−π, π]."""
+    w = math.remainder(a, 2.0 * math.pi)
+    return math.pi if w == -math.pi else w
+
+
+def near_minima(minima: Iterable[Extremum], max_distance_m: float) -> tuple[Extremum, ...]:
+    """The minima the Drive Safe node considers: finite and closer than ``max_distance_m``.
+
+    Far walls seen through an opening also give minima; the seed keeps only those below a
+    threshold.
+    """
+    return tuple(m for m in minima if math.isfinite(m.distance) and m.distance < max_distance_m)
+
+
+def minima_in(
+    minima: Iterable[Extremum],
+    lo_rad: float,
+    hi_rad: float,
+    min_distance_m: float = 0.0,
+    max_distance_m: float = math.inf,
+) -> tuple[Extremum, ...]:
+    """The minima whose angle lies in [lo, hi] and distance in [min, max]."""
+    return tuple(
+        m
+        for m in minima
+        if lo_rad <= m.angle <= hi_rad and min_distance_m <= m.distance <= max_distance_m
+    )
+
+
+def nearest_to_angle(
+    minima: Iterable[Extremum], angle_rad: float, window_rad: float
+) -> Extremum | None:
+    """The minimum closest in angle to ``angle_rad``, if one lies within ``window_rad`` of it."""
+    best: Extremum | None = None
+    for m in minima:
+        err = abs(wrap_angle(m.angle - angle_rad))
+        if err <= window_rad and (best is None or err < abs(wrap_angle(best.angle - angle_rad))):
+            best = m
+    return best
+
+
+def closest(minima: Iterable[Extremum]) -> Extremum | None:
+    """The nearest minimum (smallest distance), or None."""
+    return min(minima, key=lambda m: m.distance, default=None)
+
+
+def opposite_pair(
+    minima: Sequence[Extremum], tolerance_rad: float
+) -> tuple[Extremum, Extremum] | None:
+    """A left and a right minimum whose angles differ by 180° ± tolerance (the seed's "between
+    walls" test), the pair closest to 180° apart; None if there is none."""
+    best: tuple[Extremum, Extremum] | None = None
+    best_err = math.inf
+    for left in minima:
+        if left.angle <= 0.0:
+            continue
+        for right in minima:
+            if right.angle >= 0.0:
+                continue
+            err = abs((left.angle - right.angle) - math.pi)
+            if err <= tolerance_rad and err < best_err:
+                best, best_err = (left, right), err
+    return best
+
+
+def corridor_state(left: Extremum, right: Extremum) -> tuple[float, float, float]:
+    """(width, offset, heading) from the two wall minima of a corridor (seed's Normal Driving)."""
+    width = left.distance + right.distance
+    offset = 0.5 * width - right.distance
+    netto = 0.5 * ((left.angle - HALF_PI) + (right.angle + HALF_PI))
+    return width, offset, -netto
+
+
+def one_wall_state(wall: Extremum, side: str, width_m: float) -> tuple[float, float]:
+    """(offset, heading) from one side wall's minimum and a remembered path width."""
+    if side == "right":
+        return 0.5 * width_m - wall.distance, -(wall.angle + HALF_PI)
+    return wall.distance - 0.5 * width_m, -(wall.angle - HALF_PI)
+
+
+def point(m: Extremum) -> tuple[float, float]:
+    """The minimum as a point in PICO's frame (x ahead, y left), m."""
+    return m.distance * math.cos(m.angle), m.distance * math.sin(m.angle)
+
+
+def pair_state(left: Extremum, right: Extremum) -> tuple[float, float]:
+    """(offset, heading) from two corner minima that face each other across a path.
+
+    The two convex corners of an opening (the seed's "two front minima") lie on a line square to
+    the path: that line's direction gives the heading, and its midpoint lies on the path's
+    centre line, so its lateral position gives the offset. Equalising the two distances (the
+    seed) is the special case heading = 0.
+    """
+    lx, ly = point(left)
+    rx, ry = point(right)
+    heading = HALF_PI - math.atan2(ly - ry, lx - rx)
+    mx, my = 0.5 * (lx + rx), 0.5 * (ly + ry)
+    # The midpoint's lateral coordinate in the path's frame: + = the middle is to PICO's left.
+    lateral = mx * math.sin(heading) + my * math.cos(heading)
+    return lateral, wrap_angle(heading)
+
+
+def desired_heading(offset_m: float, beta_per_m: float, max_heading_rad: float) -> float:
+    """The seed's exponential-decay heading: the angle whose sine is βp/√(1+β²p²), capped."""
+    bp = beta_per_m * offset_m
+    return max(-max_heading_rad, min(max_heading_rad, math.asin(bp / math.sqrt(1.0 + bp * bp))))
+
+
+def sector_mask(angles: np.ndarray, lo_rad: float, hi_rad: float) -> np.ndarray:
+    return (angles >= lo_rad) & (angles <= hi_rad)
+
+
+def fraction_beyond(
+    ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
+) -> float:
+    """The fraction of the beams in [lo, hi] whose averaged range exceeds ``distance_m``."""
+    sel = sector_mask(angles, lo_rad, hi_rad)
+    n = int(np.count_nonzero(sel))
+    if n == 0:
+        return 0.0
+    values = ranges[sel]
+    return float(np.count_nonzero(values > distance_m)) / n
+
+
+def fraction_within(
+    ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
+) -> float:
+    """The fraction of the beams in [lo, hi] whose averaged range is at most ``distance_m``."""
+    sel = sector_mask(angles, lo_rad, hi_rad)
+    n = int(np.count_nonzero(sel))
+    if n == 0:
+        return 0.0
+    return float(np.count_nonzero(ranges[sel] <= distance_m)) / n

@@ -1,0 +1,485 @@
+"""The seed's Mapper: remember the crossings on the way, their explored and dead-end branches.
+
+Every crossing is a node ``[current, right, ahead, left]`` (counter-clockwise, in the frame of
+the robot arriving at it). ``current`` is 3 (arriving) or 4 (returning from a dead end); the
+others are 0 wall, 1 open and unexplored, 2 came from there, 4 open but leads to dead end(s).
+
+    m = Mapper("right_first")
+    m.reset(start_xy=(0.0, 0.0))        # the start node [3,0,1,0]
+    m.arrive([3, 1, 1, 0], (0.0, 2.0))  # at a crossing centre
+    d = m.choose()                      # "right"
+    m.turned(d)                         # node rewritten: [3, 1, 0, 2]
+    m.dead_end((2.0, 2.0))              # ... that branch ended: 3 -> 4, drive back
+    m.arrive([3, 1, 0, 1], (0.0, 2.0))  # back at the node, now [4, 1, 0, 2]
+
+After a turn the node is rewritten as if PICO were arriving back along the branch it took: that
+branch becomes ``current`` and the rest rotate with it (a right corner [3,1,0,0] passed becomes
+[3,0,0,2]). A node with nothing left to explore is popped when PICO leaves it the way it came,
+and the branch of the previous node that led to it becomes 4. So after the exit the array is the
+solution path with its dead-end marks, and ``ReplayPlan`` can drive it again without exploring.
+
+Internally each node keeps its branches by absolute direction (quarter turns counter-clockwise
+from the start heading) and the frame it is written in; the observable arrays are those of the
+seed. Loops are closed by recognising a crossing on the path by its odometry position
+(``pico_fsm.behaviour.loops``); the closing passage is then a dead end at both ends.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
+from pico_fsm.behaviour.strategies import STRATEGIES, Strategy, check_strategy, make_strategy
+from pico_fsm.errors import InputError, Location
+
+log = logging.getLogger(__name__)
+
+WALL, OPEN, CAME_FROM, CURRENT, DEAD_END = 0, 1, 2, 3, 4
+RETURNING = 4  # the value of ``current`` when PICO returns from a dead end
+SLOTS = ("back", "right", "ahead", "left")  # index in the node = slot, counter-clockwise
+SLOT = {name: i for i, name in enumerate(SLOTS)}
+START_CODE = (CURRENT, WALL, OPEN, WALL)  # the seed: a corridor is a node only at the start
+
+StrategyName = Literal["right_first", "left_first", "straight_first", "balanced", "random"]
+
+__all__ = [
+    "STRATEGIES",
+    "Mapper",
+    "MapperParams",
+    "ReplayError",
+    "ReplayPlan",
+    "replay_from_summary",
+]
+
+
+@dataclass(frozen=True)
+class MapperParams:
+    """The ``mapper`` section: how Decision Making explores and how loops are recognised."""
+
+    strategy: StrategyName = "right_first"  # which unexplored opening to take first
+    loop_tolerance_m: float = field(default=0.5, metadata={"min": 0.0})  # revisit radius, m
+
+
+def absolute(frame: int, slot: int) -> int:
+    """The absolute direction of ``slot`` in a node written in ``frame`` (robot heading)."""
+    return (frame + 2 + slot) % 4
+
+
+def heading_index(yaw_rad: float) -> int:
+    """Odometry yaw quantised to quarter turns (maze corridors are axis-aligned)."""
+    return round(yaw_rad / (math.pi / 2)) % 4
+
+
+def check_code(code: Sequence[int]) -> tuple[int, int, int, int]:
+    """An arrival code ``[3, right, ahead, left]`` with 0/1 openings, else ValueError."""
+    values = tuple(int(v) for v in code)
+    if len(values) != 4 or any(v not in (WALL, OPEN) for v in values[1:]):
+        raise ValueError(f"a crossing code is [3, right, ahead, left] with 0 or 1, got {code!r}")
+    return values[0], values[1], values[2], values[3]
+
+
+@dataclass
+class _Node:
+    cells: list[int]  # branch state by absolute direction: 0, 1, 2, 3 (being explored), 4
+    frame: int  # absolute heading of the robot the node is written for
+    position: XY | None
+    start: bool = False
+
+    def behind(self) -> int:
+        return (self.frame + 2) % 4
+
+    def code(self) -> list[int]:
+        current = RETURNING if self.cells[self.behind()] == DEAD_END else CURRENT
+        return [current] + [self.cells[absolute(self.frame, s)] for s in (1, 2, 3)]
+
+    def is_corridor(self) -> bool:
+        open_dirs = [d for d in range(4) if self.cells[d] != WALL]
+        return len(open_dirs) == 2 and (open_dirs[1] - open_dirs[0]) == 2
+
+
+class Mapper:
+    """The node array of the seed's Mapper and the decision among its open branches.
+
+    The runtime calls, as PICO drives: ``arrive`` at every crossing centre (and on the way back
+    at the crossing it returns to), ``choose`` then ``turned`` there, and ``dead_end`` when a
+    corridor ends. ``heading_rad`` (odometry yaw) may be passed to ``arrive``/``dead_end``; without
+    it the heading is tracked from the turns, which suffices in axis-aligned mazes.
+    """
+
+    def __init__(
+        self,
+        strategy: str = "right_first",
+        rng: np.random.Generator | None = None,
+        loop_tolerance_m: float = 0.5,
+    ) -> None:
+        if not loop_tolerance_m >= 0.0:
+            raise ValueError(f"loop_tolerance_m must be >= 0, got {loop_tolerance_m}")
+        self.strategy = check_strategy(strategy)
+        self.rng = rng
+        self.loop_tolerance_m = float(loop_tolerance_m)
+        self._strategies: dict[str, Strategy] = {}
+        self._strategy(strategy)  # 'random' without a Generator fails here, not mid-run
+        self.reset()
+
+    @classmethod
+    def from_params(cls, params: MapperParams, rng: np.random.Generator | None = None) -> Mapper:
+        return cls(params.strategy, rng, params.loop_tolerance_m)
+
+    # -- state -----------------------------------------------------------------------------
+
+    def reset(self, start_xy: XY | None = None, start_yaw_rad: float | None = None) -> None:
+        """Forget everything; PICO stands in the start corridor facing ahead.
+
+        ``start_xy`` (odometry at spawn) lets a crossing found right at the spawn replace the
+        start node (a start 4-way); without it the start stays a corridor node.
+        """
+        self._heading = heading_index(start_yaw_rad) if start_yaw_rad is not None else 0
+        cells = [WALL] * 4
+        cells[absolute(self._heading, SLOT["back"])] = CAME_FROM
+        cells[absolute(self._heading, SLOT["ahead"])] = OPEN
+        xy = None if start_xy is None else (float(start_xy[0]), float(start_xy[1]))
+        self._nodes: list[_Node] = [_Node(cells, self._heading, xy, start=True)]
+        self._awaiting = True  # at the top node's centre, its turn not yet made
+        self._returning = False  # driving back to the top node
+        self._loop_uturn = False  # at a recognised crossing: must turn back
+        self._choice: str | None = None  # decided at the current crossing ...
+        self._choice_by = ""  # ... by this strategy
+        self.loops: list[LoopClosure] = []
+        for name in list(self._strategies):
+            self._strategies[name] = make_strategy(name, self.rng)
+
+    @property
+    def nodes(self) -> list[list[int]]:
+        """The node array (``final_map`` in the run summary)."""
+        return [n.code() for n in self._nodes]
+
+    @property
+    def returning(self) -> bool:
+        """True while PICO drives back towards the last node after a dead end."""
+        return self._returning
+
+    @property
+    def heading(self) -> int:
+        """The robot's heading in quarter turns counter-clockwise from the start."""
+        return self._heading
+
+    def positions(self) -> list[XY | None]:
+        return [n.position for n in self._nodes]
+
+    # -- events ----------------------------------------------------------------------------
+
+    def arrive(
+        self,
+        code: tuple[int, int, int, int] | list[int],
+        position_xy: XY,
+        heading_rad: float | None = None,
+    ) -> None:
+        """At a crossing centre: push the node, or recognise the one returned to or revisited."""
+        arrival = check_code(code)
+        xy = (float(position_xy[0]), float(position_xy[1]))
+        if self._at_start_crossing(xy):
+            self._replace_start(arrival, heading_rad)
+            return
+        self._settle()
+        if heading_rad is not None:
+            self._heading = heading_index(heading_rad)
+        if self._returning and self._nodes:
+            self._arrive_back(arrival)
+            return
+        self._returning = False
+        known = [None if n.start and n.is_corridor() else n.position for n in self._nodes]
+        closure = find_revisit(xy, known, self.loop_tolerance_m)
+        if closure is not None:
+            self._close_loop(closure)
+            return
+        cells = [WALL] * 4
+        for s in (1, 2, 3):
+            cells[absolute(self._heading, s)] = arrival[s]
+        cells[absolute(self._heading, SLOT["back"])] = CAME_FROM
+        self._nodes.append(_Node(cells, self._heading, xy))
+        self._awaiting = True
+        log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
+
+    def choose(self, strategy: str | None = None) -> str:
+        """The direction to take at the current node: an unexplored opening, else back."""
+        if self._loop_uturn:
+            return "back"
+        if not self._awaiting:
+            raise RuntimeError("Mapper.choose() called away from a crossing (call arrive first)")
+        name = strategy or self.strategy
+        if self._choice is not None and self._choice_by == name:
+            return self._choice  # asked again at the same crossing: the same answer
+        code = self._nodes[-1].code()
+        options = [SLOTS[s] for s in (1, 2, 3) if code[s] == OPEN]
+        if options:
+            choice = self._strategy(name).choose(options)
+        else:  # backtracking: the way it first came
+            choice = next((SLOTS[s] for s in range(4) if code[s] == CAME_FROM), "back")
+        self._choice, self._choice_by = choice, name
+        return choice
+
+    def turned(self, direction: str) -> None:
+        """The turn was made: rewrite the node in the new frame, or pop it when backtracking."""
+        if direction not in SLOT:
+            raise ValueError(f"unknown direction '{direction}'; expected one of {list(SLOTS)}")
+        if self._loop_uturn:
+            if direction != "back":
+                log.warning("mapper: turned %s at a recognised crossing, expected back", direction)
+            self._heading = (self._heading + 2) % 4
+            self._loop_uturn, self._returning = False, True
+            return
+        if not self._awaiting:
+            raise RuntimeError("Mapper.turned() called away from a crossing (call arrive first)")
+        node = self._nodes[-1]
+        taken = absolute(node.frame, SLOT[direction])
+        self._heading = taken
+        self._awaiting, self._choice = False, None
+        for strat in self._strategies.values():
+            strat.taken(direction)
+        if node.cells[taken] == CAME_FROM:
+            self._pop()
+            return
+        if node.cells[taken] in (WALL, DEAD_END):
+            log.warning("mapper: turned %s into a branch marked %d", direction, node.cells[taken])
+        node.cells[taken] = CURRENT
+        node.frame = (taken + 2) % 4  # as if arriving back along the branch taken
+        log.debug("mapper: turned %s, node now %s", direction, node.code())
+
+    def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
+        """A corridor ended: the branch being explored is a dead end (3 -> 4); PICO turns back."""
+        self._settle()
+        if heading_rad is not None:
+            self._heading = heading_index(heading_rad)
+        if self._returning:
+            log.warning("mapper: dead end at %s while already returning; ignored", position_xy)
+            return
+        self._heading = (self._heading + 2) % 4
+        if self._nodes:
+            node = self._nodes[-1]
+            node.cells[node.behind()] = DEAD_END
+            self._drive_back()
+        log.debug("mapper: dead end at %s, map %s", position_xy, self.nodes)
+
+    # -- internals -------------------------------------------------------------------------
+
+    def _strategy(self, name: str) -> Strategy:
+        if name not in self._strategies:
+            self._strategies[name] = make_strategy(check_strategy(name), self.rng)
+        return self._strategies[name]
+
+    def _settle(self) -> None:
+        # The runtime moved on without reporting the turn: apply the one decided (or due).
+        if self._loop_uturn:
+            self.turned("back")
+        elif self._awaiting:
+            self.turned(self._choice or self.choose())
+
+    def _at_start_crossing(self, xy: XY) -> bool:
+        start = self._nodes[0] if len(self._nodes) == 1 else None
+        return (
+            start is not None
+            and start.start
+            and self._awaiting
+            and start.position is not None
+            and math.dist(xy, start.position) <= self.loop_tolerance_m
+        )
+
+    def _replace_start(self, arrival: tuple[int, int, int, int], heading_rad: float | None) -> None:
+        # PICO spawned in a crossing: the start node is that crossing (e.g. a start 4-way).
+        if heading_rad is not None:
+            self._heading = heading_index(heading_rad)
+        node = self._nodes[0]
+        node.cells = [WALL] * 4
+        for s in (1, 2, 3):
+            node.cells[absolute(self._heading, s)] = arrival[s]
+        node.cells[absolute(self._heading, SLOT["back"])] = CAME_FROM
+        node.frame = self._heading
+        self._choice = None
+
+    def _arrive_back(self, arrival: tuple[int, int, int, int]) -> None:
+        node = self._nodes[-1]
+        node.frame = self._heading
+        self._returning, self._awaiting, self._choice = False, True, None
+        seen = [arrival[s] != WALL for s in (1, 2, 3)]
+        stored = [node.cells[absolute(node.frame, s)] != WALL for s in (1, 2, 3)]
+        if seen != stored:
+            log.warning("mapper: returned to %s but see openings %s", node.code(), arrival)
+        log.debug("mapper: back at node %s", node.code())
+
+    def _close_loop(self, closure: LoopClosure) -> None:
+        top = self._nodes[-1]
+        node = self._nodes[closure.node_index]
+        entered = (self._heading + 2) % 4  # the branch of the known node PICO came in by
+        top.cells[top.behind()] = DEAD_END  # the passage just driven closes a loop
+        if node.cells[entered] == OPEN:
+            node.cells[entered] = DEAD_END
+        elif node is not top:
+            log.warning(
+                "mapper: loop into branch marked %d of %s", node.cells[entered], node.code()
+            )
+        self.loops.append(closure)
+        if node is top:  # back where it left: carry on from here as if returned
+            node.frame = self._heading
+            self._awaiting, self._choice = True, None
+        else:
+            self._loop_uturn = True
+        log.debug("mapper: loop closed at node %d, map %s", closure.node_index, self.nodes)
+
+    def _pop(self) -> None:
+        popped = self._nodes.pop()
+        log.debug("mapper: popped %s", popped.code())
+        if self._nodes:
+            prev = self._nodes[-1]
+            prev.cells[prev.behind()] = DEAD_END  # everything beyond it was a dead end
+            self._drive_back()
+        else:
+            self._returning = False  # left through the start's back: explore afresh
+
+    def _drive_back(self) -> None:
+        top = self._nodes[-1]
+        back = (top.frame + 2) % 4  # abs direction of the dead branch = the way PICO came
+        behind_start = (back + 2) % 4
+        if top.start and top.is_corridor() and top.cells[behind_start] == CAME_FROM:
+            # PICO will drive straight through the start corridor (no crossing to stop at) and
+            # on behind the spawn: the start's back is the branch now explored.
+            top.cells[behind_start] = CURRENT
+            top.frame = back
+            self._returning = False
+            log.debug("mapper: start corridor turned round, %s", top.code())
+            return
+        self._returning = True
+
+
+class ReplayError(Exception):
+    """The crossings met while replaying do not match the stored solution."""
+
+
+@dataclass(frozen=True)
+class ReplayStep:
+    direction: str  # the direction the solution took, in the frame of the robot arriving
+    openings: frozenset[str]  # the openings the node had (besides the one arrived from)
+
+
+def _replay_step(i: int, code: Sequence[int]) -> ReplayStep | None:
+    if len(code) != 4 or any(not isinstance(v, int) or not 0 <= v <= 4 for v in code):
+        raise ValueError(f"final_map node {i}: expected 4 codes 0..4, got {code!r}")
+    if code[0] not in (CURRENT, RETURNING):
+        raise ValueError(f"final_map node {i}: current must be 3 or 4, got {list(code)}")
+    if code[1] == WALL and code[3] == WALL and code[2] != WALL:
+        return None  # the start corridor: not a crossing PICO will stop at
+    came = [s for s in (1, 2, 3) if code[s] == CAME_FROM]
+    if len(came) != 1:
+        raise ValueError(f"final_map node {i}: {list(code)} has no single came-from (2) branch")
+    if code[0] == CURRENT:
+        target = 0  # rewritten after the turn: the branch taken is 'current'
+    else:
+        ones = [s for s in (1, 2, 3) if code[s] == OPEN]
+        if len(ones) != 1:
+            raise ValueError(f"final_map node {i}: {list(code)} has no single solution branch")
+        target = ones[0]
+    c = came[0]
+    openings = frozenset(SLOTS[(s - c) % 4] for s in range(4) if code[s] != WALL and s != c)
+    return ReplayStep(SLOTS[(target - c) % 4], openings)
+
+
+class ReplayPlan:
+    """Drive a stored solution: at each successive real crossing, the direction it took.
+
+    ``choose(openings)`` at each crossing gives the next direction. A ReplayPlan can also stand
+    in for the Mapper (``arrive`` / ``choose`` / ``turned`` / ``dead_end`` / ``nodes``), so the
+    runtime can swap one for the other: then ``choose`` is the same until the next ``arrive``.
+    """
+
+    def __init__(self, final_map: Iterable[Sequence[int]]) -> None:
+        codes = [list(code) for code in final_map]
+        steps = [_replay_step(i, code) for i, code in enumerate(codes)]
+        self.final_map = codes
+        self.steps: list[ReplayStep] = [s for s in steps if s is not None]
+        # A start corridor whose ahead was a dead end was left through its back.
+        turned_round = bool(codes) and steps[0] is None and codes[0][2] == DEAD_END
+        self.start_direction = "back" if turned_round else "ahead"
+        self.loops: list[LoopClosure] = []  # a replay explores nothing
+        self.reset()
+
+    def reset(self, start_xy: XY | None = None, start_yaw_rad: float | None = None) -> None:
+        self._next = 0
+        self._arrived: frozenset[str] | None = None  # openings of the crossing arrived at
+        self._current: ReplayStep | None = None
+
+    @property
+    def nodes(self) -> list[list[int]]:
+        return [list(code) for code in self.final_map]
+
+    @property
+    def returning(self) -> bool:
+        return False
+
+    @property
+    def done(self) -> bool:
+        return self._next >= len(self.steps)
+
+    @property
+    def remaining(self) -> int:
+        return len(self.steps) - self._next
+
+    def arrive(
+        self,
+        code: tuple[int, int, int, int] | list[int],
+        position_xy: XY | None = None,
+        heading_rad: float | None = None,
+    ) -> None:
+        arrival = check_code(code)
+        self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
+        self._current = None
+
+    def choose(self, openings: Iterable[str] | None = None, strategy: str | None = None) -> str:
+        """The next direction; ``openings`` (if given) must contain it, else ReplayError."""
+        if self._current is not None:
+            return self._current.direction
+        if self.done:
+            raise ReplayError(f"replay: more crossings than the {len(self.steps)} stored")
+        step = self.steps[self._next]
+        seen = set(openings) if openings is not None else self._arrived
+        if seen is not None and step.direction not in seen:
+            raise ReplayError(
+                f"replay: crossing {self._next + 1} should open {step.direction},"
+                f" but the openings are {sorted(seen)}"
+            )
+        self._next += 1
+        if self._arrived is not None:
+            self._current = step
+        return step.direction
+
+    def turned(self, direction: str) -> None:
+        if self._current is not None and direction != self._current.direction:
+            log.warning("replay: turned %s, the plan says %s", direction, self._current.direction)
+        self._current = None
+        self._arrived = None
+
+    def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
+        raise ReplayError("replay: met a dead end; the stored solution is not for this maze")
+
+
+def replay_from_summary(path: str | Path) -> ReplayPlan:
+    """A ReplayPlan from a ``pico-fsm run --json`` summary file (its ``final_map``)."""
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise InputError(str(p), f"cannot read replay summary: {exc.strerror}") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(Location(str(p), exc.lineno, exc.colno), f"not JSON: {exc.msg}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("final_map"), list):
+        raise InputError(str(p), "expected a run summary with a 'final_map' list")
+    try:
+        return ReplayPlan(data["final_map"])
+    except (TypeError, ValueError) as exc:
+        raise InputError(str(p), str(exc)) from None

@@ -1,0 +1,27 @@
+"""Arguments several subcommands share: the maze, the seed, ``--set`` overrides."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from pico_fsm.config import Override, parse_override
+from pico_fsm.paths import DEFAULT_MAZE
+
+
+def add_maze_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "maze", nargs="?", type=Path, default=DEFAULT_MAZE,
+        help=f"maze file (default: {DEFAULT_MAZE.relative_to(DEFAULT_MAZE.parents[1])})",
+    )
+
+
+def add_set_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+        help="override one YAML value for this run, e.g. perception.smoothing.window_far=31",
+    )
+
+
+def overrides_of(args: argparse.Namespace) -> list[Override]:
+    return [parse_override(text) for text in args.overrides]

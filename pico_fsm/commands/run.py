@@ -1,0 +1,109 @@
+"""``pico-fsm run``: one episode in a maze; exit 0 when PICO got out, 1 when not, 2 bad input."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from pico_fsm.commands._common import add_maze_argument, add_set_argument, overrides_of
+from pico_fsm.errors import InputError, Location
+
+HELP = "run one episode in a maze (default: the bundled EMC-style maze)"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_maze_argument(p)
+    p.add_argument("--seed", type=int, default=0, help="seed of the one random generator (default 0)")
+    p.add_argument("--max-time", type=float, default=None, metavar="S",
+                   help="simulated-time limit in seconds (default: run.episode.max_time_s)")
+    p.add_argument("--json", action="store_true", help="print exactly one JSON summary on stdout")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="where summary.json, ticks.csv and trajectory.png go (default runs/<time>/)")
+    p.add_argument("--replay", type=Path, default=None, metavar="SUMMARY.json",
+                   help="drive the stored solution (final_map of an earlier run), no exploration")
+    add_set_argument(p)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pico_fsm.run import Session, run_episode
+    from pico_fsm.sim.maze import load_maze
+
+    overrides = overrides_of(args)
+    maze = load_maze(args.maze)
+    replay = _load_replay(args.replay) if args.replay else None
+    session = Session.build(maze, seed=args.seed, overrides=overrides, replay=replay)
+    out = args.out or Path("runs") / time.strftime("%Y%m%d-%H%M%S")
+    progress = None if args.json or not sys.stderr.isatty() else _progress_line
+    episode = run_episode(session, max_time_s=args.max_time, progress=progress)
+    if progress is not None:
+        print(file=sys.stderr)
+    summary = episode.summary()
+    paths = write_outputs(session.maze, episode, summary, out)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(human_summary(summary, paths))
+    if episode.error:
+        print(f"pico-fsm: run failed mid-way: {episode.error} (log and summary in {out})",
+              file=sys.stderr)
+    return 0 if episode.solved else 1
+
+
+def _progress_line(t: float, state: str, crossings: int) -> None:
+    print(f"\r  t={t:7.1f} s  {state:<28} crossings={crossings}", end="", file=sys.stderr)
+
+
+def _load_replay(path: Path) -> list[list[int]]:
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(Location(str(path)), "no such file") from None
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(Location(str(path)), f"not a JSON run summary: {exc}") from None
+    nodes = data.get("final_map") if isinstance(data, dict) else None
+    if not isinstance(nodes, list) or not all(
+        isinstance(n, list) and len(n) == 4 and all(isinstance(v, int) for v in n) for n in nodes
+    ):
+        raise InputError(Location(str(path)), "has no 'final_map' list of 4-int nodes to replay")
+    return nodes
+
+
+def write_outputs(maze: Any, episode: Any, summary: dict, out: Path) -> dict[str, Path]:
+    """summary.json, ticks.csv (the per-tick log) and trajectory.png; each written even when the
+    episode ended in an error."""
+    import csv
+    import dataclasses
+
+    from pico_fsm.viz.trajectory import plot_trajectory
+
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"summary": out / "summary.json", "log": out / "ticks.csv",
+             "trajectory": out / "trajectory.png"}
+    paths["summary"].write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    with paths["log"].open("w", newline="", encoding="utf-8") as fh:
+        names = [f.name for f in dataclasses.fields(episode.trajectory[0])] if episode.trajectory else []
+        writer = csv.writer(fh)
+        writer.writerow(names)
+        for rec in episode.trajectory:
+            writer.writerow([getattr(rec, n) for n in names])
+    plot_trajectory(maze, episode, paths["trajectory"])
+    return paths
+
+
+def human_summary(s: dict, paths: dict[str, Path]) -> str:
+    verdict = "SOLVED: PICO is out of the maze" if s["solved"] else f"NOT SOLVED ({s['reason']})"
+    lines = [
+        f"{s['maze']} (seed {s['seed']}): {verdict}",
+        f"  simulated {s['sim_time_s']:.1f} s in {s['wall_time_s']:.1f} s wall "
+        f"({s['real_time_factor']:.0f}x real time), driven {s['distance_m']:.1f} m, "
+        f"{len(s['collisions'])} wall contacts, closest {s['min_clearance_m']} m",
+        f"  crossings: {len(s['crossings'])}"
+        + "".join(f"\n    t={c['t']:6.1f} s  {c['type']:<15} → {c['choice']}" for c in s["crossings"][:20]),
+        f"  final map: {s['final_map']}",
+        f"  picture: {paths['trajectory']}   summary: {paths['summary']}   log: {paths['log']}",
+    ]
+    return "\n".join(lines)

@@ -1,0 +1,86 @@
+"""``pico-fsm scenarios``: run scenario files, print a table; exit 0 all pass, 1 some fail."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from pico_fsm.commands._common import add_set_argument, overrides_of
+from pico_fsm.paths import SCENARIOS_DIR
+
+HELP = "run scenario files (default mazes/scenarios/) and print a pass/fail table"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("paths", nargs="*", type=Path, default=[SCENARIOS_DIR], metavar="PATH",
+                   help="scenario files or folders (default: mazes/scenarios/)")
+    p.add_argument("--json", action="store_true", help="print one JSON object with the results")
+    p.add_argument("--seeds", type=int, default=None, metavar="N",
+                   help="run seeds 0..N-1 for every scenario (default: the file's seeds)")
+    p.add_argument("--coverage", action="store_true",
+                   help="report how often each declared transition fired, and those that never did")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel processes (default 1)")
+    p.add_argument("-k", dest="select", default=None, metavar="TEXT",
+                   help="only scenarios whose name contains TEXT")
+    add_set_argument(p)
+
+
+def _run_one(args: tuple) -> object:
+    from pico_fsm.scenarios import run_case
+
+    case, extra = args
+    return run_case(case, extra)[0]
+
+
+def run(args: argparse.Namespace) -> int:
+    from pico_fsm.scenarios import cases, coverage, load_scenarios
+
+    extra = overrides_of(args)
+    scenarios = [s for s in load_scenarios(args.paths) if not args.select or args.select in s.name]
+    seeds = range(args.seeds) if args.seeds is not None else None
+    todo = [(c, extra) for c in cases(scenarios, seeds)]
+    if args.jobs > 1:
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            results = list(pool.map(_run_one, todo))
+    else:
+        results = [_run_one(t) for t in todo]
+    passed = sum(r.passed for r in results)
+    report: dict = {"results": [r.row() for r in results], "passed": passed,
+                    "failed": len(results) - passed}
+    if args.coverage:
+        from pico_fsm.fsm.runtime import Behaviour
+
+        declared = Behaviour.load(overrides=extra).declared_transitions()
+        counts = coverage(results, declared)
+        report["coverage"] = counts
+        report["never_fired"] = [k for k, v in counts.items() if v == 0]
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(_table(results))
+        print(f"{passed} passed, {len(results) - passed} failed")
+        if args.coverage:
+            fired = len(report["coverage"]) - len(report["never_fired"])
+            print(f"transition coverage: {fired}/{len(report['coverage'])}")
+            for k, v in report["coverage"].items():
+                print(f"  {v:6d}  {k}")
+            for k in report["never_fired"]:
+                print(f"  never fired: {k}")
+    sys.stdout.flush()
+    return 0 if passed == len(results) else 1
+
+
+def _table(results: list) -> str:
+    head = f"{'scenario':<34} {'seed':>4}  {'result':<6} {'detected':<15} {'time':>6} {'clear':>6}  states"
+    rows = [head, "-" * len(head)]
+    for r in results:
+        states = " > ".join(s for s in r.states)
+        rows.append(
+            f"{r.case.name:<34} {r.case.seed:>4}  {'pass' if r.passed else 'FAIL':<6} "
+            f"{str(r.detected):<15} {r.sim_time_s:6.1f} {r.min_clearance_m or 0:6.3f}  {states}"
+        )
+        rows.extend(f"    ! {f}" for f in r.failures)
+    return "\n".join(rows)

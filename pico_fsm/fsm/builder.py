@@ -1,0 +1,148 @@
+"""Turn a validated :class:`MachineSpec` into a transitions ``HierarchicalMachine`` on a model.
+
+Names were resolved by the loader; here each becomes a ``functools.partial(fn, model, **params)``,
+so transitions never looks a name up itself.
+
+**The order in which a tick tries transitions** (one rule, everywhere):
+
+1. Only the transitions that apply to the *active leaf state* are candidates: those whose source
+   is that leaf or one of its ancestors (``source: DriveSafe`` applies in every DriveSafe state;
+   ``source: '*'`` applies in every non-final state of the file that declares it, except its own
+   destination).
+2. Candidates are tried **outermost source first**: a transition declared on a parent state (or
+   with ``'*'`` in the including file) preempts any transition of its children. So
+   ``DriveSafe → Stuck`` is tried before ``Normal → Safety``, and ``Normal → Safety`` (declared
+   first in drive_safe.yaml) before ``Normal → EnterCrossing``.
+3. Among candidates with the same source depth, a file's transitions are tried before those of
+   the files it includes, and within one file in the order they are written.
+4. The first candidate whose ``conditions`` all hold and whose ``unless`` all fail fires; nothing
+   else is tried that tick (at most one transition per tick). Its ``before`` actions run, then
+   the exited states' ``on_exit``, the entered states' ``on_enter`` (outer to inner), then its
+   ``after`` actions.
+
+The builder registers, for every leaf, its candidates in exactly this order with transitions
+(which tries a source state's transitions in insertion order and stops at the first that fires).
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from transitions.extensions import HierarchicalMachine
+
+from pico_fsm.fsm import registry
+from pico_fsm.fsm.builtins import PREVIOUS_STATE
+from pico_fsm.fsm.spec import CallSpec, MachineSpec, StateSpec, TransitionSpec, full_name
+
+log = logging.getLogger(__name__)
+
+
+def bind(call: CallSpec, model: Any) -> Callable[[], Any]:
+    """The registered callable behind ``call`` with the model and the YAML parameters bound."""
+    entry = registry.lookup(call.kind, call.name)
+    if entry is None:  # the loader checked; only a registry changed since loading lands here
+        raise KeyError(f"{call.kind} '{call.name}' is not registered")
+    return functools.partial(entry.fn, model, **call.params)
+
+
+@dataclass
+class BuiltMachine:
+    """A machine ready to tick: the transitions machine, its model and per-leaf controllers."""
+
+    spec: MachineSpec
+    machine: HierarchicalMachine
+    model: Any
+    controllers: dict[str, Callable[[], Any]]  # full leaf name -> bound controller
+    counts: dict[str, int] = field(default_factory=dict)  # declared transition id -> times fired
+    fired: list[TransitionSpec] = field(default_factory=list)  # this tick's (at most one)
+
+    @property
+    def state(self) -> str:
+        return str(self.model.state)
+
+    def declared_transitions(self) -> list[str]:
+        return list(dict.fromkeys(t.id for t in self.spec.transitions))
+
+    def tick(self, trigger: str = "tick") -> TransitionSpec | None:
+        """Fire ``trigger`` once; the declared transition that fired, or None."""
+        self.fired.clear()
+        self.machine.trigger_event(self.model, trigger)
+        return self.fired[0] if self.fired else None
+
+
+def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
+    """Build ``spec`` on ``model`` (normally a fresh ``Pico``); the model starts in the initial
+    state. Needs no simulator."""
+    built = BuiltMachine(spec, None, model, {})  # type: ignore[arg-type]
+    built.counts = {tid: 0 for tid in built.declared_transitions()}
+    states = [_state_config(s, model) for s in spec.states]
+    machine = HierarchicalMachine(
+        model=model,
+        states=states,
+        initial=spec.initial,
+        auto_transitions=False,
+        ignore_invalid_triggers=True,
+        send_event=False,
+        name=spec.name,
+    )
+    built.machine = machine
+    for leaf in spec.leaves():
+        if leaf.final:
+            continue
+        for t in spec.transitions_for_leaf(leaf.path):
+            machine.add_transition(
+                t.trigger,
+                leaf.full_name,
+                full_name(t.dest),
+                conditions=[bind(c, model) for c in t.conditions],
+                unless=[bind(c, model) for c in t.unless],
+                before=[functools.partial(_entering, model), *(bind(a, model) for a in t.before)],
+                after=[*(bind(a, model) for a in t.after), functools.partial(_fired, built, t)],
+            )
+        ctrl = spec.controller_of(leaf.path)
+        if ctrl is not None:
+            built.controllers[leaf.full_name] = bind(ctrl, model)
+    return built
+
+
+def _state_config(state: StateSpec, model: Any) -> dict[str, Any]:
+    cfg: dict[str, Any] = {
+        "name": state.name,
+        "on_enter": [bind(a, model) for a in state.on_enter],
+        "on_exit": [bind(a, model) for a in state.on_exit],
+    }
+    if state.children:
+        cfg["children"] = [_state_config(c, model) for c in state.children]
+        cfg["initial"] = state.initial or state.children[0].name
+    if state.final:
+        cfg["final"] = True
+    return cfg
+
+
+def _entering(model: Any) -> None:
+    # Before a transition: what the next state's conditions read (time in state, came from).
+    memory = getattr(model, "memory", None)
+    if memory is not None:
+        memory.extra[PREVIOUS_STATE] = str(model.state)
+        memory.state_entered_t = float(getattr(model, "t", 0.0))
+
+
+def _fired(built: BuiltMachine, t: TransitionSpec) -> None:
+    built.counts[t.id] = built.counts.get(t.id, 0) + 1
+    built.fired.append(t)
+    machine = t.scope[-1] if t.scope else built.spec.name
+    log.debug(
+        "t=%.3f %s: %s --%s--> %s (%s)",
+        float(getattr(built.model, "t", 0.0)),
+        machine,
+        built.model.memory.extra.get(PREVIOUS_STATE, "?")
+        if hasattr(built.model, "memory")
+        else "?",
+        t.trigger,
+        built.model.state,
+        t.id,
+    )

@@ -1,0 +1,167 @@
+"""The validated form of a machine file: what the loader produces and the builder and diagrams read.
+
+Every name in a spec is already resolved: state references are full paths (``("DriveSafe",
+"Normal")``), conditions/actions/controllers are registry entries with checked parameters. Nothing
+here touches transitions or a simulator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from pico_fsm.errors import Location
+
+SEPARATOR = "_"  # transitions' nested-state separator: state names themselves are CamelCase
+DRIVE_VALUES = {0: "stop and turn", 1: "drive between walls", 2: "exit the crossing"}
+
+StatePath = tuple[str, ...]
+
+
+def full_name(path: StatePath) -> str:
+    """``("DriveSafe", "Normal")`` → ``"DriveSafe_Normal"`` (the name transitions gives it)."""
+    return SEPARATOR.join(path)
+
+
+@dataclass(frozen=True)
+class CallSpec:
+    """A reference to a registered condition, action or controller, with its YAML parameters."""
+
+    kind: str  # "condition" / "action" / "controller"
+    name: str
+    params: dict[str, Any]
+    where: Location
+
+    def label(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True)
+class StateSpec:
+    name: str  # local CamelCase name
+    path: StatePath  # full path from the root machine
+    where: Location
+    description: str = ""
+    drive: int | None = None  # the Drive message published while active (None: inherit)
+    controller: CallSpec | None = None
+    on_enter: tuple[CallSpec, ...] = ()
+    on_exit: tuple[CallSpec, ...] = ()
+    children: tuple[StateSpec, ...] = ()
+    initial: str | None = None  # local name of the initial child
+    outcome: str | None = None  # set on final states: what ``Behaviour.finished`` reports
+    include: str | None = None  # the file the children came from
+
+    @property
+    def full_name(self) -> str:
+        return full_name(self.path)
+
+    @property
+    def is_leaf(self) -> bool:
+        return not self.children
+
+    @property
+    def final(self) -> bool:
+        return self.outcome is not None
+
+
+@dataclass(frozen=True)
+class TransitionSpec:
+    """One declared transition from one source (a source list declares several of these)."""
+
+    id: str  # stable: "drive_safe.yaml:14 Normal→EnterCrossing"
+    trigger: str
+    source: StatePath  # a leaf or compound state; () = every state of the root machine
+    dest: StatePath
+    where: Location
+    scope: StatePath = ()  # the compound state whose file/block declared it (() = root)
+    conditions: tuple[CallSpec, ...] = ()
+    unless: tuple[CallSpec, ...] = ()
+    before: tuple[CallSpec, ...] = ()
+    after: tuple[CallSpec, ...] = ()
+    description: str = ""
+    name: str | None = None
+    wildcard: bool = False  # declared with source '*': every non-final state in scope
+    order: int = 0  # declaration order; outer files before the files they include
+
+    def guard_label(self) -> str:
+        guards = [c.name for c in self.conditions] + [f"!{c.name}" for c in self.unless]
+        text = self.trigger + (f" [{' & '.join(guards)}]" if guards else "")
+        acts = [a.name for a in (*self.before, *self.after)]
+        return text + (f" / {', '.join(acts)}" if acts else "")
+
+
+@dataclass(frozen=True)
+class MachineSpec:
+    name: str
+    file: str
+    initial: str
+    states: tuple[StateSpec, ...]
+    transitions: tuple[TransitionSpec, ...]
+    description: str = ""
+    files: tuple[str, ...] = field(default=())  # this file and every file it includes
+
+    def iter_states(self) -> list[StateSpec]:
+        """Every state, parents before children, in file order."""
+        out: list[StateSpec] = []
+
+        def walk(states: tuple[StateSpec, ...]) -> None:
+            for s in states:
+                out.append(s)
+                walk(s.children)
+
+        walk(self.states)
+        return out
+
+    def state(self, path: StatePath) -> StateSpec:
+        level = self.states
+        found: StateSpec | None = None
+        for part in path:
+            found = next(s for s in level if s.name == part)
+            level = found.children
+        if found is None:
+            raise KeyError(path)
+        return found
+
+    def leaves(self) -> list[StateSpec]:
+        return [s for s in self.iter_states() if s.is_leaf]
+
+    def initial_leaf(self, path: StatePath = ()) -> StatePath:
+        """The leaf entered when ``path`` is entered (``()``: the machine's initial state)."""
+        level = self.states if not path else self.state(path).children
+        initial = self.initial if not path else self.state(path).initial
+        p = path
+        while level:
+            p = (*p, initial or level[0].name)
+            st = self.state(p)
+            level, initial = st.children, st.initial
+        return p
+
+    def drive_of(self, path: StatePath) -> int:
+        """The Drive message of a state: its own, else its nearest ancestor's, else 0 (stop)."""
+        for n in range(len(path), 0, -1):
+            d = self.state(path[:n]).drive
+            if d is not None:
+                return d
+        return 0
+
+    def controller_of(self, path: StatePath) -> CallSpec | None:
+        for n in range(len(path), 0, -1):
+            c = self.state(path[:n]).controller
+            if c is not None:
+                return c
+        return None
+
+    def transitions_for_leaf(self, leaf: StatePath) -> list[TransitionSpec]:
+        """The transitions a tick tries in this leaf state, in priority order (see builder)."""
+        mine = [t for t in self.transitions if applies(t, leaf, self)]
+        return sorted(mine, key=lambda t: (len(t.source), t.order))
+
+
+def applies(t: TransitionSpec, leaf: StatePath, machine: MachineSpec) -> bool:
+    """Whether transition ``t`` may fire while ``leaf`` is the active leaf state."""
+    if leaf[: len(t.source)] != t.source:
+        return False
+    if t.wildcard:
+        # '*' means every non-final state in scope, except the destination itself (no re-entry).
+        return not machine.state(leaf).final and leaf[: len(t.dest)] != t.dest
+    return True

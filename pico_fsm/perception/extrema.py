@@ -1,0 +1,146 @@
+"""The seed's Determine Position node: local minima and maxima of the averaged scan.
+
+Index i is a minimum when its value is the smallest (within ``plateau_tolerance_m``) of the valid
+values in a constant window centred on it, and it has a valid neighbour on each side inside that
+window (a slope running into the end of the scan is not a minimum: the true one is out of view).
+Candidates closer together than the half-window are one plateau (the seed: "extrema next to each
+other with the same distance are taken into account once"); its middle candidate stands for it,
+unless its whole surroundings are flat (then it is neither a minimum nor a maximum).
+Maxima are the same on the negated scan. An optional prominence cut removes shallow ripples.
+
+The windowed minimum is the van Herk / Gil-Werman running minimum: two block-wise cumulative
+minima over a padded array, O(n) whatever the window.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pico_fsm.messages import Extrema, Extremum
+from pico_fsm.perception.params import ExtremaParams
+
+
+def sliding_min(a: np.ndarray, h: int) -> np.ndarray:
+    """``out[i] = min(a[max(i-h, 0) : i+h+1])`` for every i (windows clipped at the ends)."""
+    n = a.shape[0]
+    if h <= 0 or n == 0:
+        return a.astype(np.float64, copy=True)
+    w = 2 * h + 1
+    length = -(-(n + 2 * h) // w) * w  # padded to whole blocks of w
+    padded = np.full(length, np.inf)
+    padded[h : h + n] = a
+    blocks = padded.reshape(-1, w)
+    forward = np.minimum.accumulate(blocks, axis=1).ravel()
+    backward = np.minimum.accumulate(blocks[:, ::-1], axis=1)[:, ::-1].ravel()
+    # The window starting at padded index j spans [j, j + w - 1]: a suffix of one block and a
+    # prefix of the next.
+    return np.minimum(backward[:n], forward[w - 1 : w - 1 + n])
+
+
+def sliding_max(a: np.ndarray, h: int) -> np.ndarray:
+    """``out[i] = max(a[max(i-h, 0) : i+h+1])``."""
+    return -sliding_min(-a, h)
+
+
+def _neighbours_both_sides(valid: np.ndarray, h: int) -> np.ndarray:
+    """True where index i has a valid index in [i-h, i-1] and one in [i+1, i+h]."""
+    n = valid.shape[0]
+    counts = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(valid, out=counts[1:])
+    index = np.arange(n)
+    left = counts[index] - counts[np.maximum(index - h, 0)]
+    right = counts[np.minimum(index + h + 1, n)] - counts[index + 1]
+    return (left > 0) & (right > 0)
+
+
+def _one_per_plateau(
+    candidates: np.ndarray, lo: np.ndarray, hi: np.ndarray, h: int, tolerance: float
+) -> np.ndarray:
+    """The middle index of each run of candidate indices spaced at most ``h`` apart.
+
+    ``lo``/``hi`` are the windowed minimum and maximum. A run whose surroundings (the union of
+    its members' windows) are flat within the tolerance is dropped: inside a flat stretch every
+    point is a candidate for both kinds of extremum, and it is neither.
+    """
+    if candidates.size == 0:
+        return candidates
+    starts = np.flatnonzero(np.diff(candidates, prepend=-(h + 2)) > h)
+    ends = np.append(starts[1:], candidates.size)
+    relief = np.maximum.reduceat(hi[candidates], starts) - np.minimum.reduceat(
+        lo[candidates], starts
+    )
+    return candidates[((starts + ends - 1) // 2)[relief > tolerance]]
+
+
+def prominence(a: np.ndarray, valid: np.ndarray, i: int, tolerance: float = 0.0) -> float:
+    """How far the minimum at ``i`` lies below the lower of the two ridges that enclose it.
+
+    Each side is searched outward over the valid values until one lower than ``a[i]`` (by more
+    than ``tolerance``) is met; the side's ridge is the highest value passed. A side with no valid
+    value at all is ignored (a minimum at the edge of view); with neither side, it is infinite.
+    """
+    positions = np.flatnonzero(valid)
+    values = a[positions]
+    k = int(np.searchsorted(positions, i))
+    level = a[i] - tolerance
+    ridges = []
+    left = values[:k]
+    if left.size:
+        lower = np.flatnonzero(left < level)
+        ridges.append(left[lower[-1] + 1 :].max(initial=a[i]) if lower.size else left.max())
+    right = values[k + 1 :] if k < positions.size and positions[k] == i else values[k:]
+    if right.size:
+        lower = np.flatnonzero(right < level)
+        ridges.append(right[: lower[0]].max(initial=a[i]) if lower.size else right.max())
+    return float(min(ridges) - a[i]) if ridges else float("inf")
+
+
+def extremum_indices(
+    a: np.ndarray, valid: np.ndarray, h: int, tolerance: float = 0.0, min_prominence: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the local minima and of the local maxima of ``a`` (ascending)."""
+    lo = sliding_min(np.where(valid, a, np.inf), h)
+    hi = sliding_max(np.where(valid, a, -np.inf), h)
+    both_sides = valid & _neighbours_both_sides(valid, h)
+    minima = _one_per_plateau(
+        np.flatnonzero(both_sides & (a <= lo + tolerance)), lo, hi, h, tolerance
+    )
+    maxima = _one_per_plateau(
+        np.flatnonzero(both_sides & (a >= hi - tolerance)), lo, hi, h, tolerance
+    )
+    if min_prominence > 0.0:
+        minima = _prominent(a, valid, minima, tolerance, min_prominence)
+        maxima = _prominent(-a, valid, maxima, tolerance, min_prominence)
+    return minima, maxima
+
+
+def _prominent(
+    a: np.ndarray, valid: np.ndarray, minima: np.ndarray, tolerance: float, least: float
+) -> np.ndarray:
+    keep = [prominence(a, valid, i, tolerance) >= least for i in minima.tolist()]
+    return minima[np.asarray(keep, dtype=bool)]
+
+
+def find_extrema(
+    averaged: np.ndarray,
+    valid: np.ndarray,
+    angles: np.ndarray,
+    params: ExtremaParams,
+    h: int,
+    stamp: float = 0.0,
+) -> Extrema:
+    """The Determine Position node's message for one averaged scan.
+
+    ``h`` is the half-window in samples (``half_window(params.window_deg, angle_increment)``);
+    ``valid`` marks the indices that may be extrema (not ignored, not masked).
+    """
+    minima, maxima = extremum_indices(
+        averaged, valid, h, params.plateau_tolerance_m, params.min_prominence_m
+    )
+
+    def message(indices: np.ndarray) -> tuple[Extremum, ...]:
+        return tuple(
+            Extremum(int(i), float(angles[i]), float(averaged[i])) for i in indices.tolist()
+        )
+
+    return Extrema(minima=message(minima), maxima=message(maxima), stamp=stamp)

@@ -1,0 +1,123 @@
+"""Smoothing ▶ Averaging ▶ Determine Position, wired with one ``PerceptionParams``.
+
+    pipeline = Pipeline(load_perception_params())
+    pipeline.reset()                      # start of an episode
+    result = pipeline.process(scan)       # every tick: LaserScan -> PerceptionResult
+    result.extrema.minima                 # (index, angle, distance) of each minimum
+
+Everything that depends only on the scan geometry (angles, ignored beams, window limits, the
+extrema window in samples) is computed once per scanner and cached on (size, angle_min,
+angle_increment); a new geometry is validated, and it also empties the averaging buffer.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pico_fsm.errors import InputError, Location
+from pico_fsm.messages import Extrema, LaserScan
+from pico_fsm.perception.averaging import ScanAverager
+from pico_fsm.perception.extrema import find_extrema
+from pico_fsm.perception.params import PerceptionParams, half_window
+from pico_fsm.perception.smoothing import SmoothingGeometry, sanitize, smooth, smoothing_geometry
+
+
+@dataclass(frozen=True, eq=False)
+class PerceptionResult:
+    """One tick of perception, every array indexed like the scan."""
+
+    raw: np.ndarray  # sanitised input ranges, m (finite; masked readings as they came or range_max)
+    smoothed: np.ndarray  # Smoothing node output, m
+    averaged: np.ndarray  # Averaging node output, m
+    valid: np.ndarray  # bool: not ignored, not masked in this scan (may hold an extremum)
+    angles: np.ndarray  # rad per index, 0 ahead, + left
+    extrema: Extrema
+    stamp: float = 0.0  # simulated seconds
+
+
+@dataclass(frozen=True, eq=False)
+class ScanGeometry:
+    key: tuple[int, float, float]  # (size, angle_min, angle_increment)
+    angles: np.ndarray
+    smoothing: SmoothingGeometry
+    extrema_h: int  # half-window of the extremum check, samples
+
+
+def scan_geometry(scan: LaserScan, params: PerceptionParams) -> ScanGeometry:
+    """Validate a scan's geometry and precompute what depends on it. Raises InputError."""
+    where = Location(f"laser scan at t={scan.stamp:g} s")
+    ranges = np.asarray(scan.ranges)
+    if ranges.ndim != 1:
+        raise InputError(where, f"ranges must be one-dimensional, got shape {ranges.shape}")
+    n = ranges.shape[0]
+    s = params.smoothing
+    if n <= s.ignore_first + s.ignore_last:
+        raise InputError(
+            where,
+            f"{n} beams, but perception ignores the first {s.ignore_first} and the last "
+            f"{s.ignore_last}",
+        )
+    inc, a0 = float(scan.angle_increment), float(scan.angle_min)
+    if not (math.isfinite(inc) and inc > 0.0 and math.isfinite(a0)):
+        raise InputError(where, f"bad geometry: angle_min {a0}, angle_increment {inc}")
+    if (n - 1) * inc >= 2.0 * math.pi:
+        raise InputError(
+            where,
+            f"{n} beams {math.degrees(inc):g}° apart span {math.degrees((n - 1) * inc):g}°, "
+            "more than a full turn: the ranges do not match the scan's geometry",
+        )
+    if not (math.isfinite(scan.range_max) and scan.range_max > 0.0):
+        raise InputError(where, f"bad range_max {scan.range_max}")
+    return ScanGeometry(
+        key=(n, a0, inc),
+        angles=a0 + inc * np.arange(n),
+        smoothing=smoothing_geometry(n, inc, s),
+        extrema_h=half_window(params.extrema.window_deg, inc),
+    )
+
+
+class Pipeline:
+    """The three perception nodes with their one piece of state (the averaging buffer)."""
+
+    def __init__(self, params: PerceptionParams | None = None) -> None:
+        self.params = params if params is not None else PerceptionParams()
+        self.averager = ScanAverager.from_params(self.params.averaging)
+        self._geometry: ScanGeometry | None = None
+
+    def reset(self) -> None:
+        """Start of an episode: forget the scans held for averaging."""
+        self.averager.reset()
+
+    def geometry(self, scan: LaserScan) -> ScanGeometry:
+        key = (
+            int(np.shape(scan.ranges)[0]) if np.ndim(scan.ranges) else -1,
+            scan.angle_min,
+            scan.angle_increment,
+        )
+        if self._geometry is None or self._geometry.key != key:
+            self._geometry = scan_geometry(scan, self.params)
+            self.averager.reset()
+        return self._geometry
+
+    def process(self, scan: LaserScan) -> PerceptionResult:
+        geo = self.geometry(scan)
+        p = self.params
+        values, valid = sanitize(
+            scan.ranges, scan.range_min, scan.range_max, p.smoothing.body_threshold_m
+        )
+        valid &= ~geo.smoothing.ignored
+        smoothed = smooth(values, valid, p.smoothing, geo.smoothing)
+        averaged = self.averager.push(smoothed)
+        extrema = find_extrema(averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp)
+        return PerceptionResult(
+            raw=values,
+            smoothed=smoothed,
+            averaged=averaged,
+            valid=valid,
+            angles=geo.angles,
+            extrema=extrema,
+            stamp=scan.stamp,
+        )

@@ -1,0 +1,259 @@
+"""The tick loop: one episode of PICO in a maze, and its summary.
+
+One tick is one laser period (1/40 s of simulated time):
+
+    world.scan() ─▶ pipeline.process() ─▶ Percept ─▶ behaviour.step() ─▶ Twist ─▶ world.step()
+
+Nothing here sleeps or reads the wall clock for behaviour; the wall clock only measures speed.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pico_fsm.config import Override, apply_overrides, build, load_yaml
+from pico_fsm.messages import Percept, Pose, Twist
+from pico_fsm.paths import MACHINES_DIR
+from pico_fsm.sim.maze import Maze
+
+log = logging.getLogger(__name__)
+
+STAGES = ("laser", "perception", "fsm", "physics")
+
+
+@dataclass(frozen=True)
+class EpisodeParams:
+    max_time_s: float = field(default=600.0, metadata={"min": 0.0})
+    stop_on_collision: bool = False
+    progress_interval_s: float = field(default=2.0, metadata={"min": 0.0})
+    trajectory_every_ticks: int = field(default=1, metadata={"min": 1})
+
+
+@dataclass(frozen=True)
+class RunParams:
+    episode: EpisodeParams = EpisodeParams()
+
+
+def load_run_params(machines_dir: Path = MACHINES_DIR, overrides: list[Override] = ()) -> RunParams:  # type: ignore[assignment]
+    doc = load_yaml(Path(machines_dir) / "run.yaml")
+    apply_overrides(doc, list(overrides), "run")
+    return build(RunParams, doc)
+
+
+@dataclass(frozen=True)
+class TickRecord:
+    """One row of the per-tick log."""
+
+    t: float
+    x: float
+    y: float
+    yaw: float
+    state: str
+    drive: int
+    linear_x: float
+    angular_z: float
+    min_range_m: float
+
+
+@dataclass
+class Episode:
+    """Everything one run produced: the summary keys of DESIGN §4 plus the per-tick log."""
+
+    maze: str
+    seed: int
+    solved: bool = False
+    reason: str = "timeout"
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    distance_m: float = 0.0
+    collisions: list[dict[str, float]] = field(default_factory=list)
+    min_clearance_m: float = math.inf
+    crossings: list[dict[str, Any]] = field(default_factory=list)
+    final_map: list[list[int]] = field(default_factory=list)
+    states_visited: list[str] = field(default_factory=list)
+    transitions_fired: dict[str, int] = field(default_factory=dict)
+    stage_ms_per_tick: dict[str, float] = field(default_factory=dict)
+    ticks: int = 0
+    error: str | None = None
+    trajectory: list[TickRecord] = field(default_factory=list, repr=False)
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.inf
+
+    def summary(self) -> dict[str, Any]:
+        """The JSON summary (DESIGN §4 keys first)."""
+        return {
+            "maze": self.maze,
+            "solved": self.solved,
+            "reason": self.reason,
+            "sim_time_s": round(self.sim_time_s, 4),
+            "wall_time_s": round(self.wall_time_s, 4),
+            "real_time_factor": round(self.real_time_factor, 2),
+            "distance_m": round(self.distance_m, 4),
+            "collisions": self.collisions,
+            "min_clearance_m": round(self.min_clearance_m, 4)
+            if math.isfinite(self.min_clearance_m)
+            else None,
+            "crossings": self.crossings,
+            "final_map": self.final_map,
+            "states_visited": self.states_visited,
+            "transitions_fired": self.transitions_fired,
+            "seed": self.seed,
+            "ticks": self.ticks,
+            "ms_per_tick": round(1000 * self.wall_time_s / self.ticks, 4) if self.ticks else None,
+            "stage_ms_per_tick": self.stage_ms_per_tick,
+            "error": self.error,
+        }
+
+
+ProgressHook = Callable[[float, str, int], None]
+
+
+@dataclass
+class Session:
+    """The parts of one episode, built once (construction separate from running)."""
+
+    maze: Maze
+    seed: int
+    world: Any
+    pipeline: Any
+    behaviour: Any
+    params: RunParams
+
+    @classmethod
+    def build(
+        cls,
+        maze: Maze,
+        seed: int = 0,
+        overrides: list[Override] = (),  # type: ignore[assignment]
+        machines_dir: Path = MACHINES_DIR,
+        behaviour_factory: Callable[..., Any] | None = None,
+        replay: list[list[int]] | None = None,
+    ) -> Session:
+        from pico_fsm.fsm.runtime import Behaviour
+        from pico_fsm.perception.params import load_perception_params
+        from pico_fsm.perception.pipeline import Pipeline
+        from pico_fsm.sim.simconfig import load_sim_config
+        from pico_fsm.sim.world import World
+
+        overrides = list(overrides)
+        rng = np.random.default_rng(seed)
+        params = load_run_params(machines_dir, overrides)
+        sim_config = load_sim_config(Path(machines_dir) / "robot.yaml", overrides)
+        world = World(maze, sim_config, rng)
+        pipeline = Pipeline(load_perception_params(Path(machines_dir) / "perception.yaml", overrides))
+        factory = behaviour_factory or Behaviour.load
+        extra = {"replay": replay} if replay is not None else {}
+        behaviour = factory(machines_dir=Path(machines_dir), overrides=overrides, rng=rng, **extra)
+        return cls(maze, seed, world, pipeline, behaviour, params)
+
+
+def run_episode(
+    session: Session,
+    max_time_s: float | None = None,
+    progress: ProgressHook | None = None,
+    on_tick: Callable[[Session, Percept, Twist], None] | None = None,
+) -> Episode:
+    """Run the tick loop until PICO is out, the behaviour gives up, or time runs out.
+
+    Never raises for a failure inside the loop: the episode ends with reason ``error`` and the
+    message, so the caller can still write the summary and the log.
+    """
+    world, pipeline, behaviour = session.world, session.pipeline, session.behaviour
+    ep_params = session.params.episode
+    limit = ep_params.max_time_s if max_time_s is None else max_time_s
+    ep = Episode(maze=session.maze.name, seed=session.seed)
+    dt = world.config.laser.period_s
+    stage = dict.fromkeys(STAGES, 0.0)
+    clock = time.perf_counter
+    start = last_progress = clock()
+    pipeline.reset()
+    behaviour.reset()
+    try:
+        while True:
+            t0 = clock()
+            scan = world.scan()
+            t1 = clock()
+            perceived = pipeline.process(scan)
+            percept = Percept(
+                t=world.time,
+                extrema=perceived.extrema,
+                ranges=perceived.averaged,
+                angles=perceived.angles,
+                odometry=world.odometry,
+            )
+            t2 = clock()
+            twist = behaviour.step(percept)
+            t3 = clock()
+            stage["laser"] += t1 - t0
+            stage["perception"] += t2 - t1
+            stage["fsm"] += t3 - t2
+            if on_tick is not None:
+                on_tick(session, percept, twist)
+            if ep.ticks % ep_params.trajectory_every_ticks == 0:
+                ep.trajectory.append(_record(world.time, world.pose, behaviour, twist, percept))
+            ep.ticks += 1
+            if session.maze.is_out(world.pose.x, world.pose.y):
+                ep.solved, ep.reason = True, "exit"
+                break
+            if behaviour.finished in ("stuck", "timeout"):
+                ep.reason = behaviour.finished
+                break
+            if ep_params.stop_on_collision and world.collisions:
+                ep.reason = "collision"
+                break
+            if world.time >= limit:
+                ep.reason = "timeout"
+                break
+            t4 = clock()
+            world.step(twist, dt)
+            stage["physics"] += clock() - t4
+            if progress is not None and clock() - last_progress >= ep_params.progress_interval_s:
+                last_progress = clock()
+                progress(world.time, behaviour.state, len(behaviour.crossings_log))
+    except Exception as exc:  # the run must not lose its log: record and end the episode
+        log.exception("episode failed at t=%.3f s", world.time)
+        ep.reason, ep.error = "error", f"{type(exc).__name__}: {exc}"
+    ep.wall_time_s = clock() - start
+    ep.sim_time_s = world.time
+    ep.distance_m = world.distance_m
+    ep.collisions = [_collision_dict(c) for c in world.collisions]
+    ep.min_clearance_m = world.min_clearance_m
+    ep.crossings = list(behaviour.crossings_log)
+    mapper = getattr(behaviour, "mapper", None)
+    ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
+    ep.states_visited = list(behaviour.states_visited)
+    ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
+    n = max(ep.ticks, 1)
+    ep.stage_ms_per_tick = {k: round(1000 * v / n, 4) for k, v in stage.items()}
+    return ep
+
+
+def _record(t: float, pose: Pose, behaviour: Any, twist: Twist, percept: Percept) -> TickRecord:
+    minima = percept.extrema.minima  # perception-valid only: the body artefact never counts
+    return TickRecord(
+        t=round(t, 4),
+        x=pose.x,
+        y=pose.y,
+        yaw=pose.yaw,
+        state=behaviour.state,
+        drive=behaviour.drive,
+        linear_x=twist.linear_x,
+        angular_z=twist.angular_z,
+        min_range_m=min((m.distance for m in minima), default=math.inf),
+    )
+
+
+def _collision_dict(c: Any) -> dict[str, float]:
+    if isinstance(c, dict):
+        return {k: round(float(v), 4) for k, v in c.items()}
+    return {k: round(float(getattr(c, k)), 4) for k in ("t", "x", "y")}

@@ -1,0 +1,338 @@
+"""Scenario files: one crossing type and one option, checked in closed loop.
+
+A scenario (``mazes/scenarios/*.yaml``) is a small text-grid maze, a spawn, the choice to take at
+the crossing, sensor settings and expectations. It is run once per corridor width and seed; the
+grid's cell is ``width + wall_thickness``, so the same drawing serves 0.8, 1.0 and 1.2 m.
+
+    name: t_crossing_left
+    maze: {grid: "...", wall_thickness_m: 0.1}
+    widths_m: [0.8, 1.0, 1.2]
+    choice: left                  # the direction to take at the crossing (sets the strategy)
+    expect:
+      crossing: t_crossing        # the type detected at the (first) crossing
+      states: [DriveSafe_Normal, DriveSafe_EnterCrossing, Turn, DriveSafe_ExitCrossing]
+      exit_cell: [0, 0]           # (row, col) of the drawing whose outer gap PICO leaves by
+      no_contact: true
+      time_limit_s: 40
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Literal
+
+from pico_fsm.config import Doc, Override, build, load_yaml, parse_override
+from pico_fsm.errors import InputError
+from pico_fsm.messages import Pose
+from pico_fsm.paths import MACHINES_DIR, SCENARIOS_DIR
+from pico_fsm.sim.maze import Maze
+from pico_fsm.sim.textgrid import grid_location, maze_from_grid
+
+Choice = Literal["left", "right", "ahead", "back"]
+
+# The choice at the crossing is made by the Decision Making strategy that prefers it.
+STRATEGY_FOR_CHOICE = {
+    "left": "left_first",
+    "right": "right_first",
+    "ahead": "straight_first",
+    "back": "right_first",
+}
+
+
+@dataclass(frozen=True)
+class ScenarioMaze:
+    grid: str
+    wall_thickness_m: float = field(default=0.1, metadata={"min": 0.01})
+
+
+@dataclass(frozen=True)
+class SpawnOffset:
+    """Where PICO starts relative to the start marker's cell centre and heading."""
+
+    lateral_m: float = 0.0  # + = to the left of the heading
+    forward_m: float = 0.0
+    heading_deg: float = 0.0  # + = turned left
+    wall_distance_m: float | None = None  # instead of lateral_m: this far from the right wall
+
+
+@dataclass(frozen=True)
+class Centring:
+    """Expectations on the lateral offset from the start corridor's centre line."""
+
+    settle_s: float = 6.0  # after this much simulated time...
+    tolerance_m: float = 0.03  # ...|offset| stays within this
+    max_overshoot_m: float = 0.01  # crossing the centre line by more than this is overshoot
+    until_s: float | None = None  # only judge up to this time (before the crossing)
+
+
+@dataclass(frozen=True)
+class Sensors:
+    noise: bool = True
+    dust: bool = True
+
+
+@dataclass(frozen=True)
+class Expect:
+    crossing: str | None = None
+    states: tuple[str, ...] = ()  # a subsequence of the states visited, in order
+    exit_cell: tuple[int, int] | None = None  # (row, col) whose outer gap PICO leaves through
+    no_contact: bool = True
+    time_limit_s: float = field(default=60.0, metadata={"min": 0.1})
+    centring: Centring | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    maze: ScenarioMaze
+    expect: Expect
+    description: str = ""
+    widths_m: tuple[float, ...] = (1.0,)
+    choice: Choice | None = None
+    seeds: tuple[int, ...] = (0,)
+    sensors: Sensors = Sensors()
+    spawn: SpawnOffset = SpawnOffset()
+    set: tuple[str, ...] = ()
+    file: str = ""
+    grid_at: tuple[int, int] = (1, 1)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run of a scenario: a width and a seed."""
+
+    scenario: Scenario
+    width_m: float
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.scenario.name}@{self.width_m:g}m"
+
+
+@dataclass
+class CaseResult:
+    case: Case
+    passed: bool
+    failures: list[str]
+    detected: str | None
+    states: list[str]
+    sim_time_s: float
+    collisions: int
+    min_clearance_m: float | None
+    transitions_fired: dict[str, int]
+
+    def row(self) -> dict[str, Any]:
+        return {
+            "name": self.case.name,
+            "scenario": self.case.scenario.name,
+            "width_m": self.case.width_m,
+            "seed": self.case.seed,
+            "passed": self.passed,
+            "detected": self.detected,
+            "collisions": self.collisions,
+            "sim_time_s": round(self.sim_time_s, 3),
+            "min_clearance_m": self.min_clearance_m,
+            "states": self.states,
+            "failures": self.failures,
+        }
+
+
+# -- loading ---------------------------------------------------------------------------------
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    doc = load_yaml(path)
+    if not isinstance(doc.data, dict):
+        raise doc.error((), "a scenario is a mapping with name, maze and expect")
+    scenario = build(Scenario, doc)
+    if "file" in doc.data or "grid_at" in doc.data:
+        bad = "file" if "file" in doc.data else "grid_at"
+        raise doc.error((bad,), f"unknown key '{bad}'")
+    scenario = replace(scenario, file=str(path), grid_at=grid_location(doc, ("maze", "grid")))
+    for i, text in enumerate(scenario.set):
+        try:
+            parse_override(text)
+        except InputError as exc:
+            raise doc.error(("set", i), exc.message) from None
+    for width in scenario.widths_m:
+        if width <= 2 * 0.2:
+            raise doc.error(("widths_m",), f"corridor width {width} m is too narrow for PICO")
+        maze_for(scenario, width)  # grid errors point into the file
+    _check_states(doc, scenario)
+    return scenario
+
+
+def _check_states(doc: Doc, scenario: Scenario) -> None:
+    """Expected states must exist in the bundled machines (did-you-mean on a typo)."""
+    if not scenario.expect.states:
+        return
+    from pico_fsm.config import did_you_mean
+    from pico_fsm.fsm.loader import load_machine
+
+    spec = load_machine(MACHINES_DIR / "decision_making.yaml")
+    names = [s.full_name for s in spec.iter_states()]
+    for i, state in enumerate(scenario.expect.states):
+        if state not in names:
+            raise doc.error(
+                ("expect", "states", i), f"unknown state '{state}'{did_you_mean(state, names)}"
+            )
+
+
+def scenario_files(paths: Iterable[str | Path]) -> list[Path]:
+    files: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            files.extend(sorted(p.glob("*.yaml")))
+        else:
+            files.append(p)
+    return files
+
+
+def load_scenarios(paths: Iterable[str | Path] = (SCENARIOS_DIR,)) -> list[Scenario]:
+    return [load_scenario(p) for p in scenario_files(paths)]
+
+
+def cases(scenarios: Iterable[Scenario], seeds: Iterable[int] | None = None) -> Iterator[Case]:
+    for sc in scenarios:
+        for width in sc.widths_m:
+            for seed in seeds if seeds is not None else sc.seeds:
+                yield Case(sc, width, seed)
+
+
+# -- running ---------------------------------------------------------------------------------
+
+
+def maze_for(scenario: Scenario, width_m: float) -> Maze:
+    wall = scenario.maze.wall_thickness_m
+    line, col = scenario.grid_at
+    return maze_from_grid(
+        scenario.maze.grid, width_m + wall, wall, name=scenario.name,
+        source=scenario.file or scenario.name, first_line=line, first_col=col,
+    )
+
+
+def spawn_pose(maze: Maze, offset: SpawnOffset, width_m: float) -> Pose:
+    s = maze.spawn
+    lateral = offset.lateral_m
+    if offset.wall_distance_m is not None:  # distance from the laser to the right-hand wall
+        lateral = offset.wall_distance_m - width_m / 2
+    c, si = math.cos(s.yaw), math.sin(s.yaw)
+    x = s.x + offset.forward_m * c - lateral * si
+    y = s.y + offset.forward_m * si + lateral * c
+    return Pose(x, y, s.yaw + math.radians(offset.heading_deg))
+
+
+def overrides_for(case: Case) -> list[Override]:
+    sc = case.scenario
+    texts = [
+        f"robot.noise.enabled={str(sc.sensors.noise).lower()}",
+        f"run.episode.max_time_s={sc.expect.time_limit_s}",
+    ]
+    if not sc.sensors.dust:
+        texts.append("robot.noise.dust_probability=0.0")
+    if sc.choice is not None:
+        texts.append(f"decision_making.params.strategy={STRATEGY_FOR_CHOICE[sc.choice]}")
+    return [parse_override(t) for t in (*texts, *sc.set)]
+
+
+def run_case(case: Case, extra: list[Override] = ()) -> tuple[CaseResult, Any]:  # type: ignore[assignment]
+    from pico_fsm.run import Session, run_episode
+
+    sc = case.scenario
+    maze = maze_for(sc, case.width_m)
+    maze = replace(maze, spawn=spawn_pose(maze, sc.spawn, case.width_m))
+    session = Session.build(maze, seed=case.seed, overrides=[*overrides_for(case), *extra])
+    episode = run_episode(session)
+    failures = judge(case, maze, episode)
+    detected = episode.crossings[0]["type"] if episode.crossings else None
+    result = CaseResult(
+        case=case,
+        passed=not failures,
+        failures=failures,
+        detected=detected,
+        states=episode.states_visited,
+        sim_time_s=episode.sim_time_s,
+        collisions=len(episode.collisions),
+        min_clearance_m=round(episode.min_clearance_m, 4)
+        if math.isfinite(episode.min_clearance_m)
+        else None,
+        transitions_fired=episode.transitions_fired,
+    )
+    return result, episode
+
+
+def judge(case: Case, maze: Maze, episode: Any) -> list[str]:
+    """What went wrong, as short sentences (empty: the case passed)."""
+    ex = case.scenario.expect
+    out: list[str] = []
+    if episode.error:
+        out.append(f"error: {episode.error}")
+    if ex.crossing is not None:
+        detected = episode.crossings[0]["type"] if episode.crossings else None
+        if detected != ex.crossing:
+            out.append(f"detected {detected}, expected {ex.crossing}")
+    if ex.states and not _is_subsequence(ex.states, episode.states_visited):
+        out.append(f"states {episode.states_visited} do not contain {list(ex.states)} in order")
+    if ex.no_contact and episode.collisions:
+        out.append(f"{len(episode.collisions)} wall contacts")
+    if ex.exit_cell is not None:
+        if not episode.solved:
+            out.append(f"did not leave the maze ({episode.reason}, t={episode.sim_time_s:.1f} s)")
+        else:
+            want = _exit_disc(maze, case, ex.exit_cell)
+            last = episode.trajectory[-1]
+            if (last.x - want.x) ** 2 + (last.y - want.y) ** 2 > want.radius**2:
+                out.append(f"left by the wrong exit (at {last.x:.2f}, {last.y:.2f})")
+    if ex.centring is not None:
+        out.extend(_judge_centring(ex.centring, maze, episode))
+    return out
+
+
+def _is_subsequence(wanted: Iterable[str], seen: list[str]) -> bool:
+    it = iter(seen)
+    return all(any(s == w for s in it) for w in wanted)
+
+
+def _exit_disc(maze: Maze, case: Case, cell: tuple[int, int]) -> Any:
+    size = case.width_m + case.scenario.maze.wall_thickness_m
+    rows = round((maze.bounds[3] - maze.bounds[1] - case.scenario.maze.wall_thickness_m) / size)
+    cx, cy = (cell[1] + 0.5) * size, (rows - cell[0] - 0.5) * size
+    return min(maze.exits, key=lambda d: (d.x - cx) ** 2 + (d.y - cy) ** 2)
+
+
+def lateral_offsets(maze: Maze, trajectory: list[Any]) -> list[tuple[float, float]]:
+    """(t, offset) of PICO from the start corridor's centre line (+ = left of the heading)."""
+    s = maze.spawn
+    c, si = math.cos(s.yaw), math.sin(s.yaw)
+    return [(r.t, -(r.x - s.x) * si + (r.y - s.y) * c) for r in trajectory]
+
+
+def _judge_centring(cfg: Centring, maze: Maze, episode: Any) -> list[str]:
+    offs = [(t, o) for t, o in lateral_offsets(maze, episode.trajectory)
+            if cfg.until_s is None or t <= cfg.until_s]
+    if not offs:
+        return ["no trajectory to judge centring"]
+    out = []
+    side = math.copysign(1.0, offs[0][1]) if abs(offs[0][1]) > 1e-9 else 0.0
+    overshoot = max((-side * o for _, o in offs), default=0.0) if side else 0.0
+    if overshoot > cfg.max_overshoot_m:
+        out.append(f"overshoot {overshoot * 100:.1f} cm past the centre line")
+    late = [abs(o) for t, o in offs if t >= cfg.settle_s]
+    if not late:
+        out.append(f"run ended before the settling time {cfg.settle_s} s")
+    elif max(late) > cfg.tolerance_m:
+        out.append(f"offset {max(late) * 100:.1f} cm after {cfg.settle_s} s (> {cfg.tolerance_m * 100:.0f} cm)")
+    return out
+
+
+def coverage(results: Iterable[CaseResult], declared: list[str]) -> dict[str, int]:
+    """How often each declared transition fired across the results."""
+    counts = dict.fromkeys(declared, 0)
+    for r in results:
+        for k, v in r.transitions_fired.items():
+            counts[k] = counts.get(k, 0) + v
+    return counts

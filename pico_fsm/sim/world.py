@@ -1,0 +1,206 @@
+"""The simulated world: a pymunk space with the maze's static walls and PICO as a dynamic disc.
+
+``World.step(twist, dt)`` holds a velocity command for ``dt`` simulated seconds (in fixed physics
+substeps), ``World.scan()`` is the laser at the current time. The world also keeps the ground
+truth a run is judged by: collisions (contact events with walls), the smallest clearance, the
+distance driven, and PICO's own noisy wheel odometry.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from pico_fsm.messages import LaserScan, Pose, Twist
+from pico_fsm.sim import robot as base
+from pico_fsm.sim.laser import RayCaster, add_noise, beam_angles, make_scan
+from pico_fsm.sim.maze import Maze, Rect
+from pico_fsm.sim.simconfig import SimConfig
+
+
+@dataclass(frozen=True)
+class Collision:
+    """PICO started touching a wall: when and where (its centre)."""
+
+    t: float
+    x: float
+    y: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {"t": self.t, "x": self.x, "y": self.y}
+
+
+def clearance_at(walls: Sequence[Rect], x: float, y: float, radius: float) -> float:
+    """Distance from a disc's edge to the nearest wall (negative: the disc overlaps a wall)."""
+    if not walls:
+        return math.inf
+    b = np.array([(r.x0, r.y0, r.x1, r.y1) for r in walls], dtype=float)
+    dx = np.maximum(np.maximum(b[:, 0] - x, x - b[:, 2]), 0.0)
+    dy = np.maximum(np.maximum(b[:, 1] - y, y - b[:, 3]), 0.0)
+    return float(np.hypot(dx, dy).min()) - radius
+
+
+def _wall_shape(space_body: pymunk.Body, r: Rect) -> pymunk.Poly:
+    shape = pymunk.Poly(space_body, [(r.x0, r.y0), (r.x1, r.y0), (r.x1, r.y1), (r.x0, r.y1)])
+    shape.friction = 0.0
+    shape.elasticity = 0.0
+    shape.collision_type = base.WALL_COLLISION_TYPE
+    return shape
+
+
+class World:
+    """PICO in a maze. Only simulated time; every random draw comes from ``rng``."""
+
+    def __init__(
+        self, maze: Maze, config: SimConfig, rng: np.random.Generator, pose: Pose | None = None
+    ) -> None:
+        self.maze = maze
+        self.config = config
+        self.rng = rng
+        start = pose if pose is not None else maze.spawn
+        self.space = pymunk.Space()
+        self.space.iterations = config.physics.iterations
+        self.space.collision_slop = config.physics.collision_slop_m
+        self.space.add(*(_wall_shape(self.space.static_body, r) for r in maze.walls))
+        self.body, self.shape = base.make_body(config.robot, start)
+        # The drive sets the velocity in pymunk's velocity phase, *before* the contact solver, so
+        # the solver can cancel the part that would push PICO into a wall (setting body.velocity
+        # between steps instead lets every substep sink v*dt deeper).
+        self.body.velocity_func = self._drive_velocity
+        self.space.add(self.body, self.shape)
+        self._touching = 0
+        self.collisions: list[Collision] = []
+        self.space.on_collision(
+            base.ROBOT_COLLISION_TYPE,
+            base.WALL_COLLISION_TYPE,
+            begin=self._on_begin,
+            separate=self._on_separate,
+        )
+        self.caster = RayCaster(maze.walls)
+        self.angles = beam_angles(config.laser)
+        self._h = 1.0 / config.physics.steps_per_second
+        self._substeps = 0
+        self.drive = base.Drive()  # what the base runs at now, after caps and ramps
+        self.distance_m = 0.0
+        self._odom = [start.x, start.y, start.yaw]
+        self.min_clearance_m = clearance_at(maze.walls, start.x, start.y, config.robot.radius_m)
+        # Everything but PICO itself, for clearance queries.
+        self._walls_only = pymunk.ShapeFilter(
+            mask=pymunk.ShapeFilter.ALL_MASKS() ^ 0b1, categories=0b10
+        )
+        self.shape.filter = pymunk.ShapeFilter(categories=0b1)
+
+    # --- contacts -----------------------------------------------------------------------------
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        # One event per contact episode: touching two wall blocks at a seam is one collision.
+        if self._touching == 0:
+            x, y = self.body.position
+            self.collisions.append(Collision(self.time, float(x), float(y)))
+        self._touching += 1
+
+    def _on_separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        self._touching = max(0, self._touching - 1)
+
+    def _drive_velocity(
+        self, body: pymunk.Body, gravity: object, damping: float, dt: float
+    ) -> None:
+        d = self.drive
+        c, s = math.cos(body.angle), math.sin(body.angle)
+        body.velocity = (d.linear_x * c - d.linear_y * s, d.linear_x * s + d.linear_y * c)
+        body.angular_velocity = d.angular_z
+
+    # --- state --------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated seconds (counted in whole substeps, so it never drifts)."""
+        return self._substeps / self.config.physics.steps_per_second
+
+    @property
+    def pose(self) -> Pose:
+        x, y = self.body.position
+        return Pose(float(x), float(y), base.wrap_angle(self.body.angle))
+
+    @property
+    def odometry(self) -> Pose:
+        x, y, yaw = self._odom
+        return Pose(x, y, base.wrap_angle(yaw))
+
+    @property
+    def in_contact(self) -> bool:
+        return self._touching > 0
+
+    def clearance(self) -> float:
+        """Distance from PICO's edge to the nearest wall now (negative: overlapping)."""
+        x, y = self.body.position
+        return clearance_at(self.maze.walls, x, y, self.config.robot.radius_m)
+
+    # --- running ------------------------------------------------------------------------------
+    def step(self, twist: Twist, dt: float) -> None:
+        """Hold ``twist`` for ``dt`` simulated seconds (rounded to whole substeps, at least one)."""
+        n = max(1, round(dt / self._h))
+        target = base.capped(twist, self.config.robot)
+        odo = self.config.odometry
+        if odo.enabled:
+            err = self.rng.normal(0.0, 1.0, (n, 2)) * (odo.linear_sigma, odo.angular_sigma)
+            err += (odo.linear_bias, odo.angular_bias)
+        else:
+            err = np.zeros((n, 2))
+        for i in range(n):
+            self._substep(target, float(err[i, 0]), float(err[i, 1]))
+
+    def _substep(self, target: base.Drive, lin_err: float, ang_err: float) -> None:
+        h = self._h
+        self.drive = base.accelerate(self.drive, target, self.config.robot, h)
+        body = self.body
+        heading = body.angle
+        c, s = math.cos(heading), math.sin(heading)
+        x0, y0 = body.position
+        self.space.step(h)
+        self._substeps += 1
+        x1, y1 = body.position
+        dx, dy, dyaw = x1 - x0, y1 - y0, body.angle - heading
+        self.distance_m += math.hypot(dx, dy)
+        self._integrate_odometry(dx * c + dy * s, -dx * s + dy * c, dyaw, lin_err, ang_err)
+        self._update_clearance(x1, y1)
+
+    def _integrate_odometry(
+        self, forward: float, lateral: float, dyaw: float, lin_err: float, ang_err: float
+    ) -> None:
+        # Wheel odometry: the actual motion in the robot frame, with a relative error per substep.
+        forward *= 1.0 + lin_err
+        lateral *= 1.0 + lin_err
+        dyaw *= 1.0 + ang_err
+        # Rotated by the heading at the substep's start, as the physics integrates it, so that
+        # odometry without noise is exactly the ground truth.
+        x, y, yaw = self._odom
+        c, s = math.cos(yaw), math.sin(yaw)
+        self._odom = [x + forward * c - lateral * s, y + forward * s + lateral * c, yaw + dyaw]
+
+    def _update_clearance(self, x: float, y: float) -> None:
+        radius = self.config.robot.radius_m
+        if self._touching:
+            self.min_clearance_m = min(self.min_clearance_m, self.clearance())
+            return
+        # Only walls closer than the best so far can lower it: a short, cheap query.
+        reach = radius + max(self.min_clearance_m, 0.0)
+        hit = self.space.point_query_nearest((x, y), reach, self._walls_only)
+        if hit is not None:
+            self.min_clearance_m = min(self.min_clearance_m, hit.distance - radius)
+
+    def true_ranges(self) -> np.ndarray:
+        """Exact distances along each beam from the laser's origin (``inf``: no wall)."""
+        x, y = self.body.position
+        yaw = self.body.angle
+        off = self.config.laser.mount_offset_m
+        origin = (x + off * math.cos(yaw), y + off * math.sin(yaw))
+        return self.caster.cast(origin, yaw, self.angles)
+
+    def scan(self) -> LaserScan:
+        """The laser at the current time, with the configured noise drawn from ``rng``."""
+        laser = self.config.laser
+        ranges = add_noise(self.true_ranges(), laser, self.config.noise, self.rng)
+        return make_scan(ranges, laser, self.time)

@@ -1,0 +1,181 @@
+"""Building machines on transitions and ticking them: the guard order rule, counts, logging."""
+
+from __future__ import annotations
+
+import logging
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.fsm.builder import build_machine
+from pico_fsm.fsm.loader import load_machine
+from pico_fsm.fsm.registry import action, condition, controller
+from pico_fsm.fsm.runtime import Behaviour
+from pico_fsm.messages import Extrema, Percept, Twist
+
+
+@condition("tb_flag")
+def tb_flag(pico: Pico, key: str = "a") -> bool:
+    """Test-only: a flag in memory.extra."""
+    return bool(pico.memory.extra.get(key))
+
+
+@action("tb_log")
+def tb_log(pico: Pico, text: str = "x") -> None:
+    """Test-only: append to memory.extra['log']."""
+    pico.memory.extra.setdefault("log", []).append(text)
+
+
+@action("tb_choose")
+def tb_choose(pico: Pico, choice: str = "left") -> None:
+    """Test-only: a crossing decision."""
+    pico.memory.crossing = "t_crossing"
+    pico.memory.turn_choice = choice
+
+
+@controller("tb_speed")
+def tb_speed(pico: Pico, speed_mps: float = 0.5) -> Twist:
+    """Test-only: drive at a speed."""
+    return Twist(speed_mps)
+
+
+CHILD = """\
+name: Child
+initial: A
+states:
+  - {name: A, drive: 1, controller: tb_speed, params: {speed_mps: 0.1}}
+  - {name: B, drive: 2, controller: tb_speed, params: {speed_mps: 0.2}}
+  - {name: Safe, drive: 1, controller: tb_speed, params: {speed_mps: 0.05}}
+transitions:
+  - {source: [A, B], dest: Safe, conditions: [{name: tb_flag, params: {key: close}}]}
+  - {source: A, dest: B, conditions: [{name: tb_flag, params: {key: ab}}]}
+  - {source: Safe, dest: A, conditions: [{name: came_from, params: {state: A}}],
+     unless: [{name: tb_flag, params: {key: close}}]}
+  - {source: Safe, dest: B, conditions: [{name: came_from, params: {state: B}}],
+     unless: [{name: tb_flag, params: {key: close}}]}
+"""
+
+TOP = """\
+name: Top
+initial: Kid
+states:
+  - {name: Kid, include: child.yaml}
+  - name: Turn
+    drive: 0
+    controller: tb_speed
+    params: {speed_mps: 0.0}
+    on_enter: [{name: tb_choose, params: {choice: left}}]
+  - {name: Done, outcome: exit}
+  - {name: Stuck, outcome: stuck}
+transitions:
+  - {source: Kid_A, dest: Turn, conditions: [{name: tb_flag, params: {key: centre}}],
+     after: [{name: tb_log, params: {text: to-turn}}]}
+  - {source: Turn, dest: Kid_B, conditions: [{name: tb_flag, params: {key: turned}}]}
+  - {source: Kid, dest: Done, conditions: [{name: tb_flag, params: {key: exit}}]}
+  - {source: '*', dest: Stuck, conditions: [{name: tb_flag, params: {key: stuck}}]}
+"""
+
+
+@pytest.fixture()
+def top(tmp_path: Path) -> Path:
+    (tmp_path / "child.yaml").write_text(textwrap.dedent(CHILD), encoding="utf-8")
+    p = tmp_path / "top.yaml"
+    p.write_text(textwrap.dedent(TOP), encoding="utf-8")
+    return p
+
+
+def percept(t: float) -> Percept:
+    return Percept(t, Extrema((), ()), np.zeros(3), np.zeros(3))
+
+
+def test_parent_transition_preempts_child_and_order_is_documented(top: Path) -> None:
+    spec = load_machine(top)
+    order = [t.id for t in spec.transitions_for_leaf(("Kid", "A"))]
+    # '*' (source depth 0) first, then source Kid, then the leaf's own: parent file before child.
+    assert order == [
+        "top.yaml:17 *→Stuck",
+        "top.yaml:16 Kid→Done",
+        "top.yaml:13 Kid_A→Turn",
+        "child.yaml:8 A→Safe",
+        "child.yaml:9 A→B",
+    ]
+    pico = Pico()
+    built = build_machine(spec, pico)
+    assert built.state == "Kid_A"
+    pico.memory.extra.update(close=True, exit=True, ab=True)
+    assert built.tick() is not None
+    assert built.state == "Done"  # Kid→Done preempts the child's A→Safe and A→B
+
+
+def test_first_matching_in_file_order_and_one_transition_per_tick(top: Path) -> None:
+    pico = Pico()
+    built = build_machine(load_machine(top), pico)
+    pico.memory.extra.update(close=True, ab=True)
+    built.tick()
+    assert built.state == "Kid_Safe"  # A→Safe is written before A→B
+    built.tick()
+    assert built.state == "Kid_Safe"  # unless: still too close
+    pico.memory.extra["close"] = False
+    built.tick()
+    assert built.state == "Kid_A"  # came_from A; only one transition, though A→B also holds
+    built.tick()
+    assert built.state == "Kid_B"
+    pico.memory.extra["close"] = True
+    built.tick()
+    pico.memory.extra["close"] = False
+    built.tick()
+    assert built.state == "Kid_B"  # back to where it came from
+    assert built.counts["child.yaml:8 A→Safe"] == 1
+    assert built.counts["child.yaml:8 B→Safe"] == 1
+    assert built.counts["child.yaml:10 Safe→A"] == 1
+    assert built.counts["child.yaml:12 Safe→B"] == 1
+    assert built.counts["top.yaml:16 Kid→Done"] == 0
+
+
+def test_wildcard_skips_final_states(top: Path) -> None:
+    pico = Pico()
+    built = build_machine(load_machine(top), pico)
+    pico.memory.extra.update(exit=True)
+    built.tick()
+    assert built.state == "Done"
+    pico.memory.extra.update(stuck=True)
+    assert built.tick() is None and built.state == "Done"
+
+
+def test_behaviour_runs_controllers_logs_decisions_and_states(top: Path) -> None:
+    b = Behaviour(load_machine(top), crossings=None, mapper_factory=None)
+    assert b.state == "Kid_A" and b.drive == 1 and b.finished is None
+    assert b.step(percept(0.0)) == Twist(0.1)
+    b.pico.memory.extra["centre"] = True
+    assert b.step(percept(0.025)) == Twist(0.0)
+    assert b.state == "Turn" and b.drive == 0
+    assert b.pico.memory.state_entered_t == pytest.approx(0.025)
+    assert b.pico.memory.extra["log"] == ["to-turn"]
+    assert b.crossings_log == [{"t": 0.025, "type": "t_crossing", "choice": "left"}]
+    b.pico.memory.extra.update(centre=False, turned=True)
+    assert b.step(percept(0.05)) == Twist(0.2)
+    assert b.state == "Kid_B" and b.drive == 2
+    b.step(percept(0.075))
+    b.pico.memory.extra["exit"] = True
+    assert b.step(percept(0.1)) == Twist()
+    assert b.finished == "exit"
+    assert b.states_visited == ["Kid_A", "Turn", "Kid_B", "Done"]
+    assert sum(b.transition_counts.values()) == 3
+    assert set(b.transition_counts) == set(b.declared_transitions())
+    b.reset()
+    assert b.state == "Kid_A" and b.states_visited == ["Kid_A"] and b.crossings_log == []
+    assert sum(b.transition_counts.values()) == 0
+
+
+def test_every_fired_transition_is_logged_at_debug(
+    top: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    b = Behaviour(load_machine(top))
+    b.pico.memory.extra["ab"] = True
+    with caplog.at_level(logging.DEBUG, logger="pico_fsm.fsm.builder"):
+        b.step(percept(1.5))
+    msgs = [r.getMessage() for r in caplog.records if r.name == "pico_fsm.fsm.builder"]
+    assert msgs == ["t=1.500 Kid: Kid_A --tick--> Kid_B (child.yaml:9 A→B)"]

@@ -1,0 +1,153 @@
+"""Micromouse-style text grids: walls where drawn, start markers, exits from gaps, errors."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from pico_fsm.errors import InputError
+from pico_fsm.sim.maze import load_maze
+from pico_fsm.sim.textgrid import maze_from_grid, parse_grid
+
+EXAMPLE = """\
+o---o---o---o
+| S     |   |
+o   o---o   o
+|           |
+o---o   o---o
+"""
+
+
+def test_walls_are_where_they_are_drawn() -> None:
+    g = parse_grid(EXAMPLE)
+    assert (g.rows, g.cols) == (2, 3)
+    assert g.h_walls == ((True, True, True), (False, True, False), (True, False, True))
+    assert g.v_walls == ((True, False, True, True), (True, False, False, True))
+    maze = maze_from_grid(EXAMPLE, 1.0, 0.1)
+    assert maze.in_wall(2.0, 1.5)  # the '|' right of the first row's middle cell
+    assert maze.in_wall(1.5, 1.0)  # the '---' under it
+    assert not maze.in_wall(0.5, 1.0)  # the gap under the S cell
+    assert not maze.in_wall(1.5, 0.5)
+
+
+def test_cell_size_and_wall_thickness_scale_the_geometry() -> None:
+    maze = maze_from_grid(EXAMPLE, 0.8, 0.2)
+    assert maze.bounds == pytest.approx((-0.1, -0.1, 3 * 0.8 + 0.1, 2 * 0.8 + 0.1))
+    assert maze.in_wall(0.8 * 2 + 0.09, 0.8 * 1.5)
+    assert not maze.in_wall(0.8 * 2 + 0.11, 0.8 * 1.5)
+
+
+def test_straight_wall_runs_become_single_rects() -> None:
+    assert len(maze_from_grid(EXAMPLE, 1.0, 0.1).walls) == 7
+
+
+def test_s_spawns_at_the_cell_centre_facing_the_longest_open_side() -> None:
+    maze = maze_from_grid(EXAMPLE, 1.0, 0.1)
+    assert (maze.spawn.x, maze.spawn.y) == (0.5, 1.5)
+    assert maze.spawn.yaw == pytest.approx(0.0)  # right: 1 cell; down: 1 cell then a wall
+
+
+def test_s_in_a_dead_end_faces_its_only_opening() -> None:
+    grid = "o---o---o\n| S |   |\no   o   o\n|       |\no---o   o\n"
+    maze = maze_from_grid(grid, 1.0, 0.1)
+    assert maze.spawn.yaw == pytest.approx(-math.pi / 2)
+
+
+@pytest.mark.parametrize(("arrow", "yaw"), [("^", math.pi / 2), (">", 0.0), ("v", -math.pi / 2), ("<", math.pi)])
+def test_arrow_gives_the_heading(arrow: str, yaw: float) -> None:
+    maze = maze_from_grid(EXAMPLE.replace("S", arrow), 1.0, 0.1)
+    assert maze.spawn.yaw == pytest.approx(yaw)
+
+
+def test_gap_in_the_outer_wall_is_an_exit_one_cell_outside() -> None:
+    maze = maze_from_grid(EXAMPLE, 1.0, 0.1)
+    assert [(d.x, d.y, d.radius) for d in maze.exits] == [(1.5, -0.5, 0.5)]
+    assert maze.is_out(1.5, -0.3) and not maze.is_out(1.5, 0.3)
+
+
+def test_sealed_empty_parts_of_a_drawing_are_not_exits() -> None:
+    grid = "o---o   o\n| S |    \no---o   o\n"  # right column: empty and open, but unreachable
+    with pytest.raises(InputError, match="no exit"):
+        maze_from_grid(grid, 1.0, 0.1)
+
+
+def test_ragged_right_edges_read_as_spaces() -> None:
+    ragged = "o---o---o---o\n| S     |   |\no   o---o   o\n|           |\no---o   o---o"
+    trailing = "\n".join(line + "   " for line in ragged.split("\n"))
+    assert maze_from_grid(ragged, 1.0, 0.1) == maze_from_grid(trailing, 1.0, 0.1)
+    short = "o---o---o\n| S\no---o---o\n"  # the missing '|' is a gap: an exit on the right
+    maze = maze_from_grid(short, 1.0, 0.1)
+    assert [(d.x, d.y) for d in maze.exits] == [(2.5, 0.5)]
+
+
+def test_indented_inline_grid_is_dedented() -> None:
+    indented = "\n".join("        " + line for line in EXAMPLE.split("\n"))
+    assert maze_from_grid(indented, 1.0, 0.1).walls == maze_from_grid(EXAMPLE, 1.0, 0.1).walls
+
+
+def test_bad_character_points_at_row_and_column() -> None:
+    bad = EXAMPLE.replace("| S     |", "| S   X |")
+    with pytest.raises(InputError) as info:
+        maze_from_grid(bad, 1.0, 0.1, source="s.yaml", first_line=10, first_col=5)
+    loc = info.value.location
+    assert (loc.file, loc.line, loc.col) == ("s.yaml", 11, 5 + 6)
+    assert "unexpected 'X'" in info.value.message
+
+
+def test_two_start_markers_and_no_start_are_errors() -> None:
+    with pytest.raises(InputError, match="second start"):
+        maze_from_grid(EXAMPLE.replace("|   |\no", "| S |\no", 1), 1.0, 0.1)
+    with pytest.raises(InputError, match="no spawn"):
+        maze_from_grid(EXAMPLE.replace("S", " "), 1.0, 0.1)
+
+
+def test_grid_must_end_with_posts() -> None:
+    with pytest.raises(InputError, match="end with a line of posts") as info:
+        maze_from_grid("o---o\n| S |\no   o\n|   |\n", 1.0, 0.1)
+    assert info.value.location.line == 4
+
+
+def test_yaml_grid_file_errors_point_into_the_file(tmp_path: Path) -> None:
+    p = tmp_path / "g.yaml"
+    body = "".join(f"  {line}\n" for line in EXAMPLE.replace("|   |\no", "| ? |\no").split("\n"))
+    p.write_text(f"name: g\ncell_size_m: 1.0\nwall_thickness_m: 0.1\ngrid: |\n{body}", "utf-8")
+    with pytest.raises(InputError) as info:
+        load_maze(p)
+    loc = info.value.location
+    assert (loc.file, loc.line, loc.col) == (str(p), 6, 3 + 10)
+
+
+def test_yaml_grid_file_loads_with_explicit_spawn_and_exit(tmp_path: Path) -> None:
+    p = tmp_path / "g.yaml"
+    body = "".join(f"  {line}\n" for line in EXAMPLE.replace("S", " ").split("\n"))
+    p.write_text(
+        f"cell_size_m: 0.5\nwall_thickness_m: 0.05\nspawn: [0.25, 0.75, 0.0]\n"
+        f"exit: [0.75, -0.25, 0.25]\ngrid: |\n{body}",
+        "utf-8",
+    )
+    maze = load_maze(p)
+    assert maze.name == "g" and maze.source == str(p)
+    assert (maze.spawn.x, maze.spawn.y, maze.spawn.yaw) == (0.25, 0.75, 0.0)
+    assert [(d.x, d.y, d.radius) for d in maze.exits] == [(0.75, -0.25, 0.25)]
+
+
+def test_yaml_grid_unknown_key_and_bad_spawn(tmp_path: Path) -> None:
+    p = tmp_path / "g.yaml"
+    body = "".join(f"  {line}\n" for line in EXAMPLE.replace("S", " ").split("\n"))
+    p.write_text(f"cell_size: 1.0\ngrid: |\n{body}", "utf-8")
+    with pytest.raises(InputError, match="did you mean 'cell_size_m'") as info:
+        load_maze(p)
+    assert info.value.location.line == 1
+    p.write_text(f"spawn: [2.0, 1.5, 0]\ngrid: |\n{body}", "utf-8")
+    with pytest.raises(InputError, match="inside a wall") as info:
+        load_maze(p)
+    assert info.value.location.line == 1
+
+
+def test_bare_txt_grid_uses_default_sizes(tmp_path: Path) -> None:
+    p = tmp_path / "tiny.txt"
+    p.write_text(EXAMPLE, "utf-8")
+    maze = load_maze(p)
+    assert maze.name == "tiny" and maze.bounds == pytest.approx((-0.05, -0.05, 3.05, 2.05))
