@@ -34,7 +34,7 @@ patterns:
     openings: [ahead, back]
     crossing: false
     match:
-      - {free: [-100, 100], beyond: 2.0, fraction: 0.95}
+      - {free: [-110, 110], beyond: 2.0, fraction: 0.95}
 
   - name: corridor
     code: [3, 0, 1, 0]

@@ -370,3 +370,27 @@ def test_revisiting_a_crossing_on_the_path_closes_the_loop_at_both_ends() -> Non
     m.arrive([3, 1, 0, 1], (0.0, 0.0))  # A, arriving from the east
     assert m.nodes == [[3, 0, 2, 0], [4, 4, 0, 2]]  # both of A's branches lead nowhere new
     assert m.choose() == "left"  # nothing open: back towards the start
+
+
+def test_choose_twice_at_one_crossing_gives_the_same_answer() -> None:
+    m = Mapper("random", np.random.default_rng(0))
+    m.arrive([3, 1, 1, 1], (0.0, 2.0))
+    first = m.choose()
+    assert all(m.choose() == first for _ in range(10))
+    plan = ReplayPlan([[3, 0, 2, 0], [3, 0, 0, 2], [3, 2, 1, 1]])
+    plan.arrive([3, 1, 0, 0], (0.0, 2.0))
+    assert plan.choose() == plan.choose() == "right"
+    plan.turned("right")
+    plan.arrive([3, 0, 1, 1], (2.0, 2.0))
+    with pytest.raises(ReplayError, match="left"):
+        plan.choose({"right", "back"})
+    assert plan.choose() == "left"  # the arrival's own openings allow it
+    with pytest.raises(ReplayError, match="dead end"):
+        plan.dead_end()
+
+
+def test_a_straight_corridor_is_not_a_node() -> None:
+    m = crossing([3, 1, 0, 0])
+    m.turned("right")
+    m.arrive([3, 0, 1, 0], (1.0, 2.0))
+    assert m.nodes == [[3, 0, 2, 0], [3, 0, 0, 2]]

@@ -232,10 +232,11 @@ def test_tree_maze_is_explored_to_the_exit_with_dead_end_marks(strategy: str) ->
     assert not mapper.loops
 
 
-def test_right_first_in_the_tree_meets_dead_ends_and_replay_goes_straight_out() -> None:
+@pytest.mark.parametrize("yaw", [False, True])
+def test_right_first_in_the_tree_meets_dead_ends_and_replay_goes_straight_out(yaw: bool) -> None:
     maze = tree_maze()
     mapper = Mapper("right_first")
-    explored = walk(maze, mapper, seed=2, drift_sigma_m=0.03)
+    explored = walk(maze, mapper, seed=2, drift_sigma_m=0.03, yaw=yaw)
     assert explored.solved and explored.dead_ends >= 5
     # A and B: left north with their east dead and west unexplored; G: west after two dead
     # ends; I: right to the exit, its west never seen
@@ -279,10 +280,11 @@ def test_maze_with_loops_is_solved_without_circling(strategy: str, maze_fn) -> N
     assert len(replay.crossings) == len(set(replay.crossings))  # a simple path
 
 
-def test_right_hand_explorer_goes_round_the_ring_and_closes_the_loop() -> None:
+@pytest.mark.parametrize("yaw", [False, True])
+def test_right_hand_explorer_goes_round_the_ring_and_closes_the_loop(yaw: bool) -> None:
     maze = loop_maze()
     mapper = Mapper("right_first", loop_tolerance_m=0.5)
-    result = walk(maze, mapper, seed=6, drift_sigma_m=0.04)
+    result = walk(maze, mapper, seed=6, drift_sigma_m=0.04, yaw=yaw)
     assert result.solved
     assert len(mapper.loops) == 1 and mapper.loops[0].node_index == 1  # A, found again
     assert result.crossings.count("A") == 3  # first visit, loop closed, back from the ring
@@ -313,3 +315,14 @@ def test_curved_passage_back_into_the_same_crossing_uses_odometry_yaw() -> None:
     assert result.turns == [("A", "right"), ("A", "right")]  # round once, then west
     assert len(mapper.loops) == 1
     assert mapper.nodes == [[3, 0, 2, 0], [3, 2, 4, 4]]
+
+
+def test_replay_plan_stands_in_for_the_mapper() -> None:
+    maze = tree_maze()
+    mapper = Mapper("left_first")
+    assert walk(maze, mapper, seed=3).solved
+    plan = ReplayPlan(mapper.nodes)
+    replay = walk(maze, plan)  # type: ignore[arg-type]  # driven through the Mapper's calls
+    assert replay.solved and replay.dead_ends == 0
+    assert replay.crossings == [n for n, _, _ in solution(maze)]
+    assert plan.done and plan.nodes == mapper.nodes

@@ -56,7 +56,10 @@ def test_emc2013_pgm_is_what_its_generator_draws(tmp_path: Path) -> None:
     gen_maze.write_bundled(tmp_path)
     for name in ("emc2013", "corridor_left", "corridor_right"):
         assert (tmp_path / f"{name}.pgm").read_bytes() == (MAZES_DIR / f"{name}.pgm").read_bytes()
-        assert load_maze(tmp_path / f"{name}.yaml").walls == load_maze(MAZES_DIR / f"{name}.yaml").walls
+        assert (
+            load_maze(tmp_path / f"{name}.yaml").walls
+            == load_maze(MAZES_DIR / f"{name}.yaml").walls
+        )
 
 
 # --- the crossing types a robot meets in emc2013 ----------------------------------------------

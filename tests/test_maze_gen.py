@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from pico_fsm.sim.maze import load_maze
+from pico_fsm.sim.maze import Maze, load_maze
 from pico_fsm.sim.occupancy import shortest_path_length
 from pico_fsm.sim.textgrid import parse_grid, reachable
 
@@ -45,12 +45,13 @@ def test_spawn_faces_down_a_corridor(seed: int) -> None:
     assert not maze.in_wall(*ahead, margin_m=0.2)  # an open cell in front, not a wall
 
 
+def wall_area(maze: Maze) -> float:
+    return sum((w.x1 - w.x0) * (w.y1 - w.y0) for w in maze.walls)
+
+
 def test_loops_remove_extra_walls_and_stay_solvable() -> None:
     perfect = gen_maze.generate_maze(8, 8, 1.0, 0.1, loops=0, seed=3)
     loopy = gen_maze.generate_maze(8, 8, 1.0, 0.1, loops=6, seed=3)
-    walls = sum(len(parse_grid(gen_maze.generate_grid(8, 8, n, 3)).h_walls) for n in (0,))
-    assert walls  # parse ok
-    wall_area = lambda m: sum((w.x1 - w.x0) * (w.y1 - w.y0) for w in m.walls)  # noqa: E731
     assert wall_area(loopy) < wall_area(perfect)
     s = loopy.spawn
     assert math.isfinite(shortest_path_length(loopy, (s.x, s.y), 0.25))

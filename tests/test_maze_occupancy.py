@@ -100,3 +100,32 @@ def test_start_outside_is_zero() -> None:
 def test_path_length_is_stable_across_resolutions(res: float) -> None:
     maze = maze_from_grid(CORRIDOR, 1.0, 0.1)
     assert shortest_path_length(maze, (0.5, 0.5), 0.2, res) == pytest.approx(3.3, abs=0.25)
+
+
+def test_hand_edited_emc_sized_map_with_ragged_walls_stays_at_a_few_hundred_rects() -> None:
+    # A 336×339 px map like the EMC simulator's: an 8×8 maze at 0.025 m/px whose walls carry
+    # one-pixel bumps, as a GIMP-edited map does.
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+    import gen_maze
+
+    maze = maze_from_grid(gen_maze.EMC2013_GRID, 1.0, 0.1)
+    cells = rasterize(maze, 0.025)  # 324×324 px
+    canvas = np.zeros((339, 336), dtype=bool)
+    canvas[: cells.shape[0], : cells.shape[1]] = cells
+    rng = np.random.default_rng(1)
+    edge = dilate(canvas, 1.0) & ~canvas
+    bumps = edge & (rng.random(canvas.shape) < 0.02)
+    noisy = canvas | bumps
+    rects = grid_to_rects(noisy, 0.025)
+    assert (cover_scaled(rects, noisy.shape, 0.025) == noisy).all()
+    assert len(rects) <= 500
+
+
+def cover_scaled(rects: tuple[Rect, ...], shape: tuple[int, int], res: float) -> np.ndarray:
+    out = np.zeros(shape, dtype=int)
+    for r in rects:
+        out[round(r.y0 / res) : round(r.y1 / res), round(r.x0 / res) : round(r.x1 / res)] += 1
+    return out

@@ -55,7 +55,9 @@ def test_s_in_a_dead_end_faces_its_only_opening() -> None:
     assert maze.spawn.yaw == pytest.approx(-math.pi / 2)
 
 
-@pytest.mark.parametrize(("arrow", "yaw"), [("^", math.pi / 2), (">", 0.0), ("v", -math.pi / 2), ("<", math.pi)])
+@pytest.mark.parametrize(
+    ("arrow", "yaw"), [("^", math.pi / 2), (">", 0.0), ("v", -math.pi / 2), ("<", math.pi)]
+)
 def test_arrow_gives_the_heading(arrow: str, yaw: float) -> None:
     maze = maze_from_grid(EXAMPLE.replace("S", arrow), 1.0, 0.1)
     assert maze.spawn.yaw == pytest.approx(yaw)

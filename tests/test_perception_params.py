@@ -38,9 +38,7 @@ def test_unknown_key_is_an_error_with_did_you_mean_and_its_line(tmp_path: Path) 
     p = write(tmp_path, "smoothing:\n  band_near_m: 0.3\nextrema:\n  windw_deg: 10\n")
     with pytest.raises(InputError) as err:
         load_perception_params(p)
-    assert str(err.value) == (
-        f"{p}:4:3: unknown key 'windw_deg' (did you mean 'window_deg'?)"
-    )
+    assert str(err.value) == (f"{p}:4:3: unknown key 'windw_deg' (did you mean 'window_deg'?)")
 
 
 def test_wrong_type_points_at_file_line_col(tmp_path: Path) -> None:

@@ -12,7 +12,6 @@ walls removed; one exit, a gap in the top wall on the far (right) half. Determin
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -82,7 +81,10 @@ def add_loops(walls: Walls, loops: int, rng: np.random.Generator, keep: tuple[in
     candidates = [
         (k, r, c)
         for k, r, c in candidates
-        if not ((k == "h" and c == kc and r in (kr, kr + 1)) or (k == "v" and r == kr and c in (kc, kc + 1)))
+        if not (
+            (k == "h" and c == kc and r in (kr, kr + 1))
+            or (k == "v" and r == kr and c in (kc, kc + 1))
+        )
     ]
     order = rng.permutation(len(candidates))
     for i in order[: max(0, loops)]:
@@ -133,20 +135,22 @@ def grid_yaml(drawing: str, cell_m: float, wall_m: float, name: str, comment: st
     """A text-grid maze file holding ``drawing``."""
     head = "".join(f"# {line}\n" for line in comment.splitlines())
     body = "".join(f"  {line}\n" for line in drawing.rstrip("\n").split("\n"))
-    return (
-        f"{head}name: {name}\ncell_size_m: {cell_m}\nwall_thickness_m: {wall_m}\ngrid: |\n{body}"
-    )
+    return f"{head}name: {name}\ncell_size_m: {cell_m}\nwall_thickness_m: {wall_m}\ngrid: |\n{body}"
 
 
 def generate(rows: int, cols: int, cell_m: float, wall_m: float, loops: int, seed: int) -> str:
     """The text of a grid-format maze file (see :func:`generate_grid`)."""
     drawing = generate_grid(rows, cols, loops, seed)
     name = f"gen_{rows}x{cols}_l{loops}_s{seed}"
-    comment = f"generated: tools/gen_maze.py --rows {rows} --cols {cols} --loops {loops} --seed {seed}"
+    comment = (
+        f"generated: tools/gen_maze.py --rows {rows} --cols {cols} --loops {loops} --seed {seed}"
+    )
     return grid_yaml(drawing, cell_m, wall_m, name, comment)
 
 
-def generate_maze(rows: int, cols: int, cell_m: float, wall_m: float, loops: int, seed: int) -> Maze:
+def generate_maze(
+    rows: int, cols: int, cell_m: float, wall_m: float, loops: int, seed: int
+) -> Maze:
     """The generated maze as a :class:`Maze`."""
     name = f"gen_{rows}x{cols}_l{loops}_s{seed}"
     return maze_from_grid(generate_grid(rows, cols, loops, seed), cell_m, wall_m, name=name)
@@ -247,7 +251,9 @@ def write_bundled(mazes_dir: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--rows", type=int, default=8)
     ap.add_argument("--cols", type=int, default=8)
     ap.add_argument("--cell", type=float, default=1.0, help="cell size, m")

@@ -110,7 +110,7 @@ def _check_rule(rule: Rule, doc: Doc, path: tuple, fov_deg: tuple[float, float])
         raise doc.error(
             where,
             f"region [{lo:g}, {hi:g}]° lies outside the laser's field of view "
-            f"[{fov_deg[0]:g}, {fov_deg[1]:g}]°",
+            f"[{fov_deg[0]:.1f}, {fov_deg[1]:.1f}]°",
         )
     if rule.distance is not None:
         if kind not in ("minimum", "no_minimum"):

@@ -110,8 +110,9 @@ class Mapper:
 
     The runtime calls, as PICO drives: ``arrive`` at every crossing centre (and on the way back
     at the crossing it returns to), ``choose`` then ``turned`` there, and ``dead_end`` when a
-    corridor ends. ``heading_rad`` (odometry yaw) may be passed to ``arrive``/``dead_end``; without
-    it the heading is tracked from the turns, which suffices in axis-aligned mazes.
+    corridor ends. ``heading_rad`` (odometry yaw, same frame as ``reset(start_yaw_rad=...)``) may
+    be passed to ``arrive``/``dead_end``; without it the heading is tracked from the turns, which
+    suffices where every bend is a node (the seed's corners are).
     """
 
     def __init__(
@@ -184,6 +185,9 @@ class Mapper:
     ) -> None:
         """At a crossing centre: push the node, or recognise the one returned to or revisited."""
         arrival = check_code(code)
+        if arrival[1:] == (WALL, OPEN, WALL):
+            log.debug("mapper: a straight corridor is not a node; ignored")
+            return
         xy = (float(position_xy[0]), float(position_xy[1]))
         if self._at_start_crossing(xy):
             self._replace_start(arrival, heading_rad)

@@ -12,9 +12,10 @@ import math
 from pathlib import Path
 
 from pico_fsm.commands.scan import check_free, parse_pose
-from pico_fsm.config import parse_override
+from pico_fsm.config import Override, parse_override
 from pico_fsm.errors import InputError, Location
 from pico_fsm.messages import STOP, Twist
+from pico_fsm.sim.simconfig import SimConfig
 
 HELP = "raw, smoothed and averaged ranges with the minima marked, as PNG or GIF"
 STEMS = ("perception", "robot")
@@ -23,29 +24,46 @@ STILL_S = 1.0  # a GIF of a standing robot covers this much simulated time
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "maze", nargs="?", type=Path, default=None,
+        "maze",
+        nargs="?",
+        type=Path,
+        default=None,
         help="maze file (default: the bundled EMC 2013 maze)",
     )
     motion = parser.add_mutually_exclusive_group()
     motion.add_argument(
-        "--pose", default=None, metavar="X,Y,YAW",
+        "--pose",
+        default=None,
+        metavar="X,Y,YAW",
         help="PICO stands here: metres, metres, radians (default: the spawn)",
     )
     motion.add_argument(
-        "--drive", type=float, default=None, metavar="SECONDS",
+        "--drive",
+        type=float,
+        default=None,
+        metavar="SECONDS",
         help="drive straight ahead from the spawn for this many simulated seconds",
     )
     motion.add_argument(
-        "--keys", default=None, metavar="STRING",
+        "--keys",
+        default=None,
+        metavar="STRING",
         help="replay teleop keystrokes (W/S/A/D, space stops) from the spawn",
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
     parser.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY=V",
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=V",
         help="override perception.* or robot.*, e.g. perception.averaging.method=median",
     )
     parser.add_argument(
-        "--every", type=int, default=2, metavar="TICKS",
+        "--every",
+        type=int,
+        default=2,
+        metavar="TICKS",
         help="GIF: one frame every this many laser ticks (default 2)",
     )
     parser.add_argument(
@@ -60,7 +78,7 @@ def _output_kind(path: Path) -> str:
     return kind
 
 
-def _split_overrides(texts: list[str]):  # type: ignore[no-untyped-def]
+def _split_overrides(texts: list[str]) -> list[Override]:
     overrides = [parse_override(t) for t in texts]
     for ov in overrides:
         if ov.file not in STEMS:
@@ -71,7 +89,7 @@ def _split_overrides(texts: list[str]):  # type: ignore[no-untyped-def]
     return overrides
 
 
-def _commands(args: argparse.Namespace, config) -> list[Twist]:  # type: ignore[no-untyped-def]
+def _commands(args: argparse.Namespace, config: SimConfig) -> list[Twist]:
     """The command held at each laser tick."""
     from pico_fsm.commands.teleop import command_for
 
@@ -114,7 +132,9 @@ def run(args: argparse.Namespace) -> int:
     config = load_sim_config(overrides=overrides)
     maze = load_maze(args.maze if args.maze is not None else DEFAULT_MAZE)
     pose = parse_pose(args.pose) if args.pose is not None else maze.spawn
-    check_free(maze, pose, config.robot.radius_m, "--pose" if args.pose else maze.source or maze.name)
+    check_free(
+        maze, pose, config.robot.radius_m, "--pose" if args.pose else maze.source or maze.name
+    )
     commands = _commands(args, config)
     if kind == "png" and args.drive is None and args.keys is None:
         commands = commands[: params.averaging.scans]  # enough ticks to fill the averaging
@@ -135,7 +155,10 @@ def run(args: argparse.Namespace) -> int:
                 f" {math.degrees(p.yaw):.0f}°)"
             )
     p = world.pose
-    title = f"{maze.name}  t={world.time:.2f} s  pose ({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.0f}°)"
+    title = (
+        f"{maze.name}  t={world.time:.2f} s  pose ({p.x:.2f}, {p.y:.2f},"
+        f" {math.degrees(p.yaw):.0f}°)"
+    )
     range_max = config.laser.range_max_m
     if kind == "gif":
         out = save_perception_gif(
@@ -143,9 +166,10 @@ def run(args: argparse.Namespace) -> int:
         )
     else:
         out = save_perception_png(args.output, result, range_max, title)
-    minima = ", ".join(
-        f"{m.angle_deg:+.0f}° {m.distance:.2f} m" for m in result.extrema.minima
-    ) or "none"
+    minima = (
+        ", ".join(f"{m.angle_deg:+.0f}° {m.distance:.2f} m" for m in result.extrema.minima)
+        or "none"
+    )
     frames_text = f", {len(frames)} frames" if kind == "gif" else ""
     print(f"perceive: {len(commands) + 1} scans{frames_text}; last minima: {minima} -> {out}")
     return 0

@@ -45,11 +45,14 @@ def sliding_max(a: np.ndarray, h: int) -> np.ndarray:
 def _neighbours_both_sides(valid: np.ndarray, h: int) -> np.ndarray:
     """True where index i has a valid index in [i-h, i-1] and one in [i+1, i+h]."""
     n = valid.shape[0]
-    counts = np.zeros(n + 1, dtype=np.intp)
+    counts = np.zeros(n + 1, dtype=np.intp)  # counts[k]: valid indices below k
     np.cumsum(valid, out=counts[1:])
-    index = np.arange(n)
-    left = counts[index] - counts[np.maximum(index - h, 0)]
-    right = counts[np.minimum(index + h + 1, n)] - counts[index + 1]
+    left = counts[:n].copy()  # valid in [max(i-h, 0), i)
+    right = np.full(n, counts[n])  # valid in (i, min(i+h, n-1)]
+    if h < n:
+        left[h:] -= counts[: n - h]
+        right[: n - h] = counts[h + 1 :]
+    right -= counts[1:]
     return (left > 0) & (right > 0)
 
 

@@ -70,30 +70,25 @@ MARKER_GREY = 128
 
 
 def read_grey(path: Path) -> np.ndarray:
-    """Grey values (float, 0..255) of an image, row 0 the top; raises ``ValueError`` with a
-    reason when the file is not an image Pillow can read."""
+    """Grey values (float, 0..255) of an 8-bit image, row 0 the top; raises ``ValueError``
+    with a reason when the file is not an image we can read."""
     try:
-        with Image.open(path) as img:
-            img.load()
-            mode = img.mode
-            if mode == "P":
-                img = img.convert("RGBA" if "transparency" in img.info else "RGB")
-                mode = img.mode
-            if mode in ("1", "L"):
-                return np.asarray(img.convert("L"), dtype=np.float64)
-            if mode == "LA":
-                return np.asarray(img, dtype=np.float64)[:, :, 0]
-            if mode in ("RGB", "RGBA"):
-                return np.asarray(img, dtype=np.float64)[:, :, :3].mean(axis=2)
-            if mode in ("I;16", "I;16B", "I"):  # 16-bit PGM: scale to 0..255
-                raw = np.asarray(img, dtype=np.float64)
-                top = 65535.0 if raw.max() > 255 else 255.0
-                return raw * (255.0 / top)
-            raise ValueError(f"unsupported image mode '{mode}'")
+        with Image.open(path) as opened:
+            opened.load()
+            pic: Image.Image = opened
+            if pic.mode == "P":
+                pic = pic.convert("RGBA" if "transparency" in pic.info else "RGB")
     except UnidentifiedImageError:
         raise ValueError("not an image (bad PGM/PNG header?)") from None
-    except (OSError, SyntaxError) as exc:  # Pillow: truncated or malformed data
+    except (OSError, SyntaxError, ValueError) as exc:  # Pillow: truncated or malformed data
         raise ValueError(f"cannot decode image: {exc}") from None
+    if pic.mode in ("1", "L"):
+        return np.asarray(pic.convert("L"), dtype=np.float64)
+    if pic.mode == "LA":
+        return np.asarray(pic, dtype=np.float64)[:, :, 0]
+    if pic.mode in ("RGB", "RGBA"):  # map_server averages the colour channels
+        return np.asarray(pic, dtype=np.float64)[:, :, :3].mean(axis=2)
+    raise ValueError(f"unsupported image mode '{pic.mode}' (save it as 8-bit grey or RGB)")
 
 
 def classify(
@@ -151,9 +146,7 @@ def _marker_spawn(doc: Doc, raster: Raster, grey: np.ndarray, unknown: np.ndarra
     lo, hi = cfg.spawn_marker.grey
     marks = unknown & (grey >= lo) & (grey <= hi)
     blobs = [
-        b
-        for b in components(marks)
-        if cfg.spawn_marker.min_px <= len(b) <= cfg.spawn_marker.max_px
+        b for b in components(marks) if cfg.spawn_marker.min_px <= len(b) <= cfg.spawn_marker.max_px
     ]
     if not blobs:
         raise doc.error(

@@ -54,7 +54,7 @@ def _row_runs(row: np.ndarray) -> list[tuple[int, int]]:
     """Half-open [start, end) runs of True in a 1-D bool array."""
     padded = np.concatenate(([False], row, [False])).astype(np.int8)
     edges = np.flatnonzero(np.diff(padded))
-    return list(zip(edges[0::2].tolist(), edges[1::2].tolist()))
+    return list(zip(edges[0::2].tolist(), edges[1::2].tolist(), strict=True))
 
 
 def grid_to_rects(
@@ -183,10 +183,7 @@ def components(mask: np.ndarray) -> list[np.ndarray]:
 
 _SQRT2 = math.sqrt(2.0)
 _NEIGHBOURS_8 = tuple(
-    (dy, dx, _SQRT2 if dx and dy else 1.0)
-    for dy in (-1, 0, 1)
-    for dx in (-1, 0, 1)
-    if dx or dy
+    (dy, dx, _SQRT2 if dx and dy else 1.0) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx or dy
 )
 
 

@@ -168,7 +168,9 @@ def grid_walls(grid: Grid, cell: float, wall: float) -> tuple[Rect, ...]:
         column = [grid.v_walls[r][c] for r in range(grid.rows)]
         x = c * cell
         for a, b in _runs(column):
-            rects.append(Rect(x - half, height - b * cell - half, x + half, height - a * cell + half))
+            rects.append(
+                Rect(x - half, height - b * cell - half, x + half, height - a * cell + half)
+            )
     return tuple(rects)
 
 

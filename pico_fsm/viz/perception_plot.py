@@ -47,10 +47,13 @@ class PerceptionAxes:
         n = first.raw.shape[0]
         idx = np.arange(n)
         (self.raw,) = ax.plot(idx, first.raw, ".", ms=1.5, color="0.6", label="raw")
-        (self.smoothed,) = ax.plot(idx, first.smoothed, lw=1.0, color="tab:orange", label="smoothed")
+        (self.smoothed,) = ax.plot(
+            idx, first.smoothed, lw=1.0, color="tab:orange", label="smoothed"
+        )
         (self.averaged,) = ax.plot(idx, first.averaged, lw=1.6, color="tab:blue", label="averaged")
-        (self.minima,) = ax.plot([], [], "o", ms=7, mfc="none", mew=1.5, color=MIN_COLOR,
-                                 label="minima")
+        (self.minima,) = ax.plot(
+            [], [], "o", ms=7, mfc="none", mew=1.5, color=MIN_COLOR, label="minima"
+        )
         (self.maxima,) = ax.plot([], [], "^", ms=6, color=MAX_COLOR, label="maxima")
         self._lines: list = []
         self._shades: list = []
@@ -60,10 +63,14 @@ class PerceptionAxes:
         ax.set_ylabel("range [m]")
         ax.grid(alpha=0.3)
         a0, inc = float(first.angles[0]), float(first.angles[1] - first.angles[0])
-        top = ax.secondary_xaxis(
-            "top",
-            functions=(lambda i: np.degrees(a0 + inc * i), lambda d: (np.radians(d) - a0) / inc),
-        )
+
+        def to_deg(i: np.ndarray) -> np.ndarray:
+            return np.degrees(a0 + inc * np.asarray(i))
+
+        def to_index(d: np.ndarray) -> np.ndarray:
+            return (np.radians(d) - a0) / inc
+
+        top = ax.secondary_xaxis("top", functions=(to_deg, to_index))
         top.set_xlabel("angle [°] (0 ahead, + left)")
         ax.legend(loc="upper right", fontsize="small", ncols=5)
         self.update(first)
@@ -81,9 +88,7 @@ class PerceptionAxes:
         mins, maxs = result.extrema.minima, result.extrema.maxima
         self.minima.set_data([m.index for m in mins], [m.distance for m in mins])
         self.maxima.set_data([m.index for m in maxs], [m.distance for m in maxs])
-        self._lines = [
-            self.ax.axvline(m.index, color=MIN_COLOR, lw=0.8, alpha=0.7) for m in mins
-        ]
+        self._lines = [self.ax.axvline(m.index, color=MIN_COLOR, lw=0.8, alpha=0.7) for m in mins]
         text = ", ".join(f"{m.index} ({m.distance:.2f} m)" for m in mins) or "none"
         self.ax.set_title(
             (f"{title}\n" if title else "") + f"minima: {text}", fontsize="small", loc="left"

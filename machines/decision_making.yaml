@@ -1,0 +1,119 @@
+# Decision Making — the seed's parent node. It embeds Drive Safe (included, not copied) and
+# publishes the Drive message as the `drive` of each state: 1 drive between walls, 0 stop and
+# turn, 2 exit the crossing. At the centre of a crossing it asks the Mapper for a direction and
+# turns; at a dead end it turns back; in open space it has found the exit.
+#
+# Retune one value for a run with --set, e.g.
+#   --set decision_making.states.AtCrossing.on_enter.choose_direction.params.strategy=left_first
+#   --set decision_making.transitions.TimeLimit.conditions.time_limit.params.max_time_s=300
+#
+# Guard order (docs/machines.md): transitions on DriveSafe here preempt Drive Safe's own;
+# '*' transitions (every non-final state) come first of all.
+name: DecisionMaking
+description: Explore the maze crossing by crossing until open space (the exit) is reached.
+initial: DriveSafe
+
+states:
+  - name: DriveSafe
+    description: Drive message 1 (or 2 right after a turn) — Drive Safe drives.
+    include: drive_safe.yaml
+
+  - name: AtCrossing
+    description: Centre of a crossing reached — stop, record its type, ask the Mapper.
+    drive: 0
+    controller: stop
+    on_enter:
+      - record_crossing
+      - name: choose_direction
+        params: {strategy: right_first}  # right_first, left_first, straight_first, balanced, random
+
+  - name: Turning
+    description: Drive message 0 — turn on the spot towards the chosen opening.
+    drive: 0
+    controller: turn_in_place
+    params:
+      angular_speed_rps: 0.8
+      min_angular_rps: 0.25
+      slow_within_deg: 25.0     # slow down over the last degrees of the odometry target
+    on_enter: [start_turn]
+
+  - name: TurnBack
+    description: Dead end — turn 180° and drive back (the Mapper marks the branch).
+    drive: 0
+    controller: turn_in_place
+    params:
+      angular_speed_rps: 0.8
+      min_angular_rps: 0.25
+      slow_within_deg: 25.0
+    on_enter: [record_crossing, turn_back, start_turn]
+
+  - name: Exit
+    description: Open space — out of the maze.
+    drive: 0
+    outcome: exit
+  - name: Stuck
+    description: No odometry progress for too long.
+    drive: 0
+    outcome: stuck
+  - name: TimedOut
+    description: The simulated-time limit was reached.
+    drive: 0
+    outcome: timeout
+
+transitions:
+  - name: TimeLimit
+    source: '*'
+    dest: TimedOut
+    conditions:
+      - name: time_limit
+        params: {max_time_s: 600.0}
+
+  - name: NoProgress
+    source: '*'
+    dest: Stuck
+    conditions:
+      - name: stuck
+        params: {window_s: 5.0, min_progress_m: 0.05, min_turn_deg: 10.0}
+
+  - name: OpenSpace
+    source: DriveSafe
+    dest: Exit
+    conditions:
+      - name: open_space
+        params: {pattern: open_space}
+
+  - name: DeadEnd
+    source: DriveSafe
+    dest: TurnBack
+    conditions:
+      - name: dead_end
+        params: {pattern: dead_end}
+
+  - name: CrossingCentre
+    source: DriveSafe_EnterCrossing
+    dest: AtCrossing
+    conditions: [at_crossing_centre]
+
+  - name: GoAhead
+    source: AtCrossing
+    dest: DriveSafe_ExitCrossing
+    conditions: [going_ahead]
+
+  - name: StartTurn
+    source: AtCrossing
+    dest: Turning
+    unless: [going_ahead]
+
+  - name: TurnDone
+    source: Turning
+    dest: DriveSafe_ExitCrossing
+    conditions:
+      - name: turn_complete
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0}
+
+  - name: TurnedBack
+    source: TurnBack
+    dest: DriveSafe_ExitCrossing
+    conditions:
+      - name: turn_complete
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0}

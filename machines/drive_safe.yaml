@@ -1,0 +1,121 @@
+# Drive Safe — the seed's four driving states. Decision Making (decision_making.yaml) includes
+# this file as its state DriveSafe; it also loads, checks and draws on its own.
+#
+# Retune one value for a run with --set, e.g.
+#   --set drive_safe.states.Normal.params.beta=3
+#   --set drive_safe.transitions.ToSafety.conditions.wall_too_close.params.safety_distance_m=0.3
+# (list elements are addressed by their `name`). The Python defaults of the registered
+# callables equal the values below; this file is the source of truth.
+#
+# Guards are tried per tick in the order documented in docs/machines.md: a parent's transition
+# (Decision Making's, on DriveSafe) preempts these; among these, the first written wins.
+name: DriveSafe
+description: Drive between the walls, into and out of crossings, away from walls that are too close.
+initial: Normal
+
+states:
+  - name: Normal
+    description: Normal Driving — two minima ~180° apart; converge to the middle (exponential decay).
+    drive: 1
+    controller: follow_corridor
+    params:
+      beta: 1.5                  # 1/m: how fast the offset from the middle decays per metre
+      gain: 3.0                  # 1/s: K in ω = K·(netto − desired); 4·v·β is critically damped
+      speed_mps: 0.3
+      max_angular_rps: 1.0
+      angle_tolerance_deg: 15.0  # the wall pair is 180° ± this apart
+      max_distance_m: 1.0        # minima farther than this are not walls of this corridor
+      max_heading_deg: 30.0      # cap of the desired heading towards the middle
+      slow_down: 0.5             # share of the speed kept at full ω
+
+  - name: EnterCrossing
+    description: >-
+      Enter Crossing — wall ahead: keep its minimum at 0°; one side wall: centre on it with the
+      remembered width; both sides open: equalise the two front minima.
+    drive: 1
+    controller: enter_crossing
+    params:
+      beta: 1.5
+      gain: 3.0
+      speed_mps: 0.2
+      max_angular_rps: 0.8
+      max_distance_m: 1.2
+      front_window_deg: 15.0     # a minimum this close to 0° is "the wall ahead"
+      side_window_deg: 20.0      # ... this close to ±90° is a side wall
+      corner_min_deg: 10.0       # front corner minima lie between these angles (each side)
+      corner_max_deg: 80.0
+      default_width_m: 1.0       # until a corridor width has been remembered
+      max_heading_deg: 30.0
+      slow_down: 0.5
+
+  - name: ExitCrossing
+    description: >-
+      Exit Crossing — after the turn: equalise the minima near ±45°, or keep the wall minimum at
+      −90°/+90°, until two minima ~180° apart again.
+    drive: 2
+    controller: exit_crossing
+    params:
+      beta: 1.5
+      gain: 2.0
+      speed_mps: 0.2
+      max_angular_rps: 0.8
+      max_distance_m: 1.2
+      side_window_deg: 20.0
+      corner_min_deg: 10.0
+      corner_max_deg: 80.0
+      max_heading_deg: 30.0
+      slow_down: 0.5
+
+  - name: Safety
+    description: Safety Driving — a minimum too close; creep away from it, then go back.
+    drive: 1
+    controller: safety_escape
+    params:
+      speed_mps: 0.05
+      angular_rps: 0.4
+      max_distance_m: 1.0
+
+transitions:
+  - name: ToSafety
+    source: [Normal, EnterCrossing, ExitCrossing]
+    dest: Safety
+    conditions:
+      - name: wall_too_close
+        params: {safety_distance_m: 0.25}
+
+  - name: CrossingAhead
+    source: Normal
+    dest: EnterCrossing
+    conditions:
+      - name: entering_crossing
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+    before:  # the width of the corridor PICO leaves, for one-wall centring in the crossing
+      - name: remember_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, side_window_deg: 50.0}
+
+  - name: BetweenWalls
+    source: [EnterCrossing, ExitCrossing]
+    dest: Normal
+    conditions:
+      - name: between_walls
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+
+  # Safety returns to the state it interrupted, once every minimum is beyond the release distance.
+  - name: SafeToNormal
+    source: Safety
+    dest: Normal
+    conditions:
+      - {name: came_from, params: {state: Normal}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
+  - name: SafeToEnter
+    source: Safety
+    dest: EnterCrossing
+    conditions:
+      - {name: came_from, params: {state: EnterCrossing}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
+  - name: SafeToExit
+    source: Safety
+    dest: ExitCrossing
+    conditions:
+      - {name: came_from, params: {state: ExitCrossing}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
