@@ -34,7 +34,7 @@ patterns:
     openings: [ahead, back]
     crossing: false
     match:
-      - {free: [-110, 110], beyond: 2.0, fraction: 0.95}
+      - {free: [-125, 125], beyond: 2.0, fraction: 0.98}
 
   - name: corridor
     code: [3, 0, 1, 0]

@@ -29,7 +29,7 @@ from pico_fsm.errors import InputError
 from pico_fsm.messages import Pose
 from pico_fsm.paths import MACHINES_DIR, SCENARIOS_DIR
 from pico_fsm.sim.maze import Maze
-from pico_fsm.sim.textgrid import grid_location, maze_from_grid
+from pico_fsm.sim.textgrid import grid_location, maze_from_grid, parse_grid
 
 Choice = Literal["left", "right", "ahead", "back"]
 
@@ -40,6 +40,10 @@ STRATEGY_FOR_CHOICE = {
     "ahead": "straight_first",
     "back": "right_first",
 }
+
+
+# Where decision_making.yaml names the strategy (a --set key).
+STRATEGY_KEY = "decision_making.states.AtCrossing.on_enter.choose_direction.params.strategy"
 
 
 @dataclass(frozen=True)
@@ -235,7 +239,7 @@ def overrides_for(case: Case) -> list[Override]:
     if not sc.sensors.dust:
         texts.append("robot.noise.dust_probability=0.0")
     if sc.choice is not None:
-        texts.append(f"decision_making.params.strategy={STRATEGY_FOR_CHOICE[sc.choice]}")
+        texts.append(f"{STRATEGY_KEY}={STRATEGY_FOR_CHOICE[sc.choice]}")
     return [parse_override(t) for t in (*texts, *sc.set)]
 
 
@@ -299,7 +303,7 @@ def _is_subsequence(wanted: Iterable[str], seen: list[str]) -> bool:
 
 def _exit_disc(maze: Maze, case: Case, cell: tuple[int, int]) -> Any:
     size = case.width_m + case.scenario.maze.wall_thickness_m
-    rows = round((maze.bounds[3] - maze.bounds[1] - case.scenario.maze.wall_thickness_m) / size)
+    rows = parse_grid(case.scenario.maze.grid).rows
     cx, cy = (cell[1] + 0.5) * size, (rows - cell[0] - 0.5) * size
     return min(maze.exits, key=lambda d: (d.x - cx) ** 2 + (d.y - cy) ** 2)
 

@@ -106,7 +106,9 @@ def test_cli_writes_text_formats(machine: Path, tmp_path: Path, suffix: str) -> 
 
 
 @pytest.mark.parametrize("suffix,magic", [(".svg", b"<?xml"), (".png", b"\x89PNG")])
-def test_cli_renders_images_with_dot(machine: Path, tmp_path: Path, suffix: str, magic: bytes) -> None:
+def test_cli_renders_images_with_dot(
+    machine: Path, tmp_path: Path, suffix: str, magic: bytes
+) -> None:
     if shutil.which("dot") is None:
         pytest.skip("Graphviz 'dot' is not installed (apt-get install graphviz)")
     out = tmp_path / f"d{suffix}"
@@ -118,7 +120,10 @@ def test_cli_renders_images_with_dot(machine: Path, tmp_path: Path, suffix: str,
 
 
 def test_images_without_dot_is_a_clear_error(
-    machine: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    machine: Path,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     monkeypatch.setattr(shutil, "which", lambda name: None)
     assert main(["diagram", str(machine), "-o", str(tmp_path / "d.svg")]) == 2
@@ -129,7 +134,10 @@ def test_images_without_dot_is_a_clear_error(
 def test_unknown_active_state_suggests(
     machine: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["diagram", str(machine), "-o", str(tmp_path / "d.mmd"), "--active", "Drive_Normall"]) == 2
+    assert (
+        main(["diagram", str(machine), "-o", str(tmp_path / "d.mmd"), "--active", "Drive_Normall"])
+        == 2
+    )
     err = capsys.readouterr().err
     assert "--active: unknown state 'Drive_Normall' (did you mean 'Drive_Normal'?)" in err
     assert not (tmp_path / "d.mmd").exists()

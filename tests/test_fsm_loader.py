@@ -1,4 +1,4 @@
-"""Loading machine YAML: every error class is one line at the exact file:line:col, before running."""
+"""Loading machine YAML: each error class is one line at the exact file:line:col, before running."""
 
 from __future__ import annotations
 
@@ -106,7 +106,9 @@ def test_unknown_condition_action_controller_suggest(tmp_path: Path) -> None:
     assert err == "m.yaml:11:40: unknown condition 'tl_flg' (did you mean 'tl_flag'?)"
     err = one_error(tmp_path, GOOD.replace("name: tl_note", "name: tl_nte"))
     assert err == "m.yaml:9:17: unknown action 'tl_nte' (did you mean 'tl_note'?)"
-    err = one_error(tmp_path, GOOD.replace("controller: tl_go\n    params", "controller: tl_og\n    params"))
+    err = one_error(
+        tmp_path, GOOD.replace("controller: tl_go\n    params", "controller: tl_og\n    params")
+    )
     assert err == "m.yaml:5:5: unknown controller 'tl_og' (did you mean 'tl_go'?)"
 
 

@@ -16,7 +16,7 @@ from PIL import Image  # noqa: E402
 
 from pico_fsm.cli import main  # noqa: E402
 from pico_fsm.paths import ROOT  # noqa: E402
-from pico_fsm.perception.extrema import _neighbours_both_sides  # noqa: E402
+from pico_fsm.perception.extrema import _seen_both_sides  # noqa: E402
 
 
 def test_perceive_writes_a_png_of_the_spawn(tmp_path: Path, capsys) -> None:
@@ -101,8 +101,12 @@ def test_bench_agrees_with_the_per_index_loops_and_prints_json_last(extra, capsy
     )
 
 
-@pytest.mark.parametrize("h", [1, 7, 500])
-def test_neighbour_check_matches_a_loop(h: int) -> None:
-    valid = np.random.default_rng(h).random(300) > 0.6
-    expected = [any(valid[max(i - h, 0) : i]) and any(valid[i + 1 : i + h + 1]) for i in range(300)]
-    assert _neighbours_both_sides(valid, h).tolist() == expected
+@pytest.mark.parametrize("h", [1, 7, 40, 500])
+def test_outer_half_window_check_matches_a_loop(h: int) -> None:
+    valid = np.random.default_rng(h).random(300) > 0.9
+    k = (h + 1) // 2
+    expected = [
+        any(valid[max(i - h, 0) : max(i - k + 1, 0)]) and any(valid[i + k : i + h + 1])
+        for i in range(300)
+    ]
+    assert _seen_both_sides(valid, h).tolist() == expected

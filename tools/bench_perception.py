@@ -121,7 +121,7 @@ class Baseline:
                 averaged.append(statistics.median(column))
             else:
                 averaged.append(sum(column) / len(column))
-        h = half_window(e.window_deg, inc)
+        h = max(1, half_window(e.window_deg, inc))
         minima, maxima = self._extrema(averaged, valid, h, e.plateau_tolerance_m)
         if e.min_prominence_m > 0.0:
             raise NotImplementedError("the baseline covers min_prominence_m = 0")
@@ -137,8 +137,9 @@ class Baseline:
                 continue
             window = [a[j] for j in range(max(i - h, 0), min(i + h, n - 1) + 1) if valid[j]]
             lo[i], hi[i] = min(window), max(window)
-            left = any(valid[j] for j in range(max(i - h, 0), i))
-            right = any(valid[j] for j in range(i + 1, min(i + h, n - 1) + 1))
+            k = (h + 1) // 2  # the outer half of the window on each side
+            left = any(valid[j] for j in range(max(i - h, 0), max(i - k + 1, 0)))
+            right = any(valid[j] for j in range(i + k, min(i + h, n - 1) + 1))
             if left and right:
                 if a[i] <= lo[i] + tol:
                     cmin.append(i)

@@ -1,7 +1,7 @@
 """Regenerate docs/machines.md: the bundled machines' Mermaid diagrams and the guard-order rule.
 
-    python tools/gen_diagrams.py          # write docs/machines.md   (make diagrams)
-    python tools/gen_diagrams.py --check  # exit 1 when docs/machines.md is out of date
+python tools/gen_diagrams.py          # write docs/machines.md   (make diagrams)
+python tools/gen_diagrams.py --check  # exit 1 when docs/machines.md is out of date
 """
 
 from __future__ import annotations

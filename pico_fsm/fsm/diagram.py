@@ -137,7 +137,8 @@ def to_dot(spec: MachineSpec, active: str | None = None) -> str:
         start = f"__start_{full_name(scope) or 'root'}"
         lines.append(f'{indent}{_q(start)} [shape=point, width=0.15, label=""];')
         first = next((s for s in states if s.name == initial), states[0])
-        lines.append(f"{indent}{_q(start)} -> {_edge_end(spec, first.path, head=True)};")
+        clip = f" [lhead={_q('cluster_' + first.full_name)}]" if first.children else ""
+        lines.append(f"{indent}{_q(start)} -> {_edge_end(spec, first.path, head=True)}{clip};")
         for st in states:
             if st.children:
                 lines.append(f"{indent}subgraph {_q('cluster_' + st.full_name)} {{")

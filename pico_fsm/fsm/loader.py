@@ -408,7 +408,8 @@ class _Loader:
             self.err(doc, params_path, f"params must be a mapping, got {raw!r}")
             return None
         params = self.params(doc, params_path or path, entry, raw, scope)
-        return CallSpec(kind, name, params, doc.where(name_path))
+        shown = tuple(k for k, (hint, _) in entry.params.items() if hint is registry.StateName)
+        return CallSpec(kind, name, params, doc.where(name_path), shown)
 
     def params(
         self,

@@ -31,9 +31,11 @@ class CallSpec:
     name: str
     params: dict[str, Any]
     where: Location
+    shown: tuple[str, ...] = ()  # parameters worth showing in a diagram (state names)
 
     def label(self) -> str:
-        return self.name
+        args = ", ".join(str(self.params[k]) for k in self.shown if k in self.params)
+        return f"{self.name}({args})" if args else self.name
 
 
 @dataclass(frozen=True)
@@ -84,8 +86,8 @@ class TransitionSpec:
     order: int = 0  # declaration order; outer files before the files they include
 
     def guard_label(self) -> str:
-        guards = [c.name for c in self.conditions] + [f"!{c.name}" for c in self.unless]
-        text = self.trigger + (f" [{' & '.join(guards)}]" if guards else "")
+        guards = [c.label() for c in self.conditions] + [f"!{c.label()}" for c in self.unless]
+        text = self.trigger + (f" [{' and '.join(guards)}]" if guards else "")
         acts = [a.name for a in (*self.before, *self.after)]
         return text + (f" / {', '.join(acts)}" if acts else "")
 

@@ -1,8 +1,9 @@
 """The seed's Determine Position node: local minima and maxima of the averaged scan.
 
 Index i is a minimum when its value is the smallest (within ``plateau_tolerance_m``) of the valid
-values in a constant window centred on it, and it has a valid neighbour on each side inside that
-window (a slope running into the end of the scan is not a minimum: the true one is out of view).
+values in a constant window centred on it, and valid values exist in the outer half of that window
+on each side (a slope running into the end of the scan is not a minimum: the true one is out of
+view).
 Candidates closer together than the half-window are one plateau (the seed: "extrema next to each
 other with the same distance are taken into account once"); its middle candidate stands for it,
 unless its whole surroundings are flat (then it is neither a minimum nor a maximum).
@@ -13,6 +14,8 @@ minima over a padded array, O(n) whatever the window.
 """
 
 from __future__ import annotations
+
+from functools import lru_cache
 
 import numpy as np
 
@@ -42,18 +45,27 @@ def sliding_max(a: np.ndarray, h: int) -> np.ndarray:
     return -sliding_min(-a, h)
 
 
-def _neighbours_both_sides(valid: np.ndarray, h: int) -> np.ndarray:
-    """True where index i has a valid index in [i-h, i-1] and one in [i+1, i+h]."""
+@lru_cache(maxsize=8)
+def _side_bounds(n: int, h: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per index, [start, end) of the outer half of its window on each side (clipped)."""
+    index = np.arange(n)
+    k = (h + 1) // 2
+    bounds = (index - h, index - k + 1, index + k, index + h + 1)
+    return tuple(np.clip(b, 0, n) for b in bounds)  # type: ignore[return-value]
+
+
+def _seen_both_sides(valid: np.ndarray, h: int) -> np.ndarray:
+    """True where index i has a valid index in the outer half of its window on each side.
+
+    An extremum must beat its neighbours over at least half a window each way: a slope running
+    into the end of the used beams (or into a masked stretch) is not one, however the noise
+    falls on its last few samples.
+    """
     n = valid.shape[0]
     counts = np.zeros(n + 1, dtype=np.intp)  # counts[k]: valid indices below k
     np.cumsum(valid, out=counts[1:])
-    left = counts[:n].copy()  # valid in [max(i-h, 0), i)
-    right = np.full(n, counts[n])  # valid in (i, min(i+h, n-1)]
-    if h < n:
-        left[h:] -= counts[: n - h]
-        right[: n - h] = counts[h + 1 :]
-    right -= counts[1:]
-    return (left > 0) & (right > 0)
+    l0, l1, r0, r1 = _side_bounds(n, max(h, 1))
+    return (counts[l1] > counts[l0]) & (counts[r1] > counts[r0])
 
 
 def _one_per_plateau(
@@ -104,7 +116,7 @@ def extremum_indices(
     """Indices of the local minima and of the local maxima of ``a`` (ascending)."""
     lo = sliding_min(np.where(valid, a, np.inf), h)
     hi = sliding_max(np.where(valid, a, -np.inf), h)
-    both_sides = valid & _neighbours_both_sides(valid, h)
+    both_sides = valid & _seen_both_sides(valid, h)
     minima = _one_per_plateau(
         np.flatnonzero(both_sides & (a <= lo + tolerance)), lo, hi, h, tolerance
     )

@@ -75,7 +75,7 @@ def scan_geometry(scan: LaserScan, params: PerceptionParams) -> ScanGeometry:
         key=(n, a0, inc),
         angles=a0 + inc * np.arange(n),
         smoothing=smoothing_geometry(n, inc, s),
-        extrema_h=half_window(params.extrema.window_deg, inc),
+        extrema_h=max(1, half_window(params.extrema.window_deg, inc)),  # at least 3 samples
     )
 
 
@@ -92,11 +92,8 @@ class Pipeline:
         self.averager.reset()
 
     def geometry(self, scan: LaserScan) -> ScanGeometry:
-        key = (
-            int(np.shape(scan.ranges)[0]) if np.ndim(scan.ranges) else -1,
-            scan.angle_min,
-            scan.angle_increment,
-        )
+        shape = np.shape(scan.ranges)
+        key = (int(shape[0]) if len(shape) == 1 else -1, scan.angle_min, scan.angle_increment)
         if self._geometry is None or self._geometry.key != key:
             self._geometry = scan_geometry(scan, self.params)
             self.averager.reset()

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -64,10 +65,10 @@ class PerceptionAxes:
         ax.grid(alpha=0.3)
         a0, inc = float(first.angles[0]), float(first.angles[1] - first.angles[0])
 
-        def to_deg(i: np.ndarray) -> np.ndarray:
+        def to_deg(i: Any) -> Any:
             return np.degrees(a0 + inc * np.asarray(i))
 
-        def to_index(d: np.ndarray) -> np.ndarray:
+        def to_index(d: Any) -> Any:
             return (np.radians(d) - a0) / inc
 
         top = ax.secondary_xaxis("top", functions=(to_deg, to_index))

@@ -1,0 +1,26 @@
+name: right_corner
+description: A corner to the right; PICO follows it.
+maze:
+  wall_thickness_m: 0.1
+  grid: |
+    o---o---o---o
+    |
+    o   o---o---o
+    |   |
+    o   o
+    |   |
+    o   o
+    |   |
+    o   o
+    |   |
+    o   o
+    | ^ |
+    o---o
+widths_m: [0.8, 1.0, 1.2]
+seeds: [0, 1, 2, 3, 4]
+expect:
+  crossing: right_corner
+  states: [DriveSafe_Normal, DriveSafe_EnterCrossing, AtCrossing, Turning, DriveSafe_ExitCrossing]
+  exit_cell: [0, 2]
+  no_contact: true
+  time_limit_s: 60

@@ -1,0 +1,27 @@
+name: t_crossing_right
+description: A T-crossing seen from its stem; PICO takes the right branch.
+maze:
+  wall_thickness_m: 0.1
+  grid: |
+    o---o---o---o---o---o
+      .
+    o---o---o   o---o---o
+            |   |
+            o   o
+            |   |
+            o   o
+            |   |
+            o   o
+            |   |
+            o   o
+            | ^ |
+            o---o
+widths_m: [0.8, 1.0, 1.2]
+choice: right
+seeds: [0, 1, 2, 3, 4]
+expect:
+  crossing: t_crossing
+  states: [DriveSafe_Normal, DriveSafe_EnterCrossing, AtCrossing, Turning, DriveSafe_ExitCrossing]
+  exit_cell: [0, 4]
+  no_contact: true
+  time_limit_s: 60
