@@ -247,9 +247,9 @@ def run_case(case: Case, extra: list[Override] = ()) -> tuple[CaseResult, Any]: 
     from pico_fsm.run import Session, run_episode
 
     sc = case.scenario
-    maze = maze_for(sc, case.width_m)
-    maze = replace(maze, spawn=spawn_pose(maze, sc.spawn, case.width_m))
-    session = Session.build(maze, seed=case.seed, overrides=[*overrides_for(case), *extra])
+    maze = maze_for(sc, case.width_m)  # its spawn is the marker: the centre line to judge by
+    started = replace(maze, spawn=spawn_pose(maze, sc.spawn, case.width_m))
+    session = Session.build(started, seed=case.seed, overrides=[*overrides_for(case), *extra])
     episode = run_episode(session)
     failures = judge(case, maze, episode)
     detected = episode.crossings[0]["type"] if episode.crossings else None

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from test_behaviour_scene import crossing_walls, corridor_walls, percept_at
+from test_behaviour_scene import corridor_walls, crossing_walls, percept_at
 
 from pico_fsm.behaviour import conditions as c
 from pico_fsm.behaviour.crossings import CrossingPatterns
@@ -30,7 +30,7 @@ def percept_of(*minima: tuple[float, float], t: float = 0.0, pose: Pose | None =
 
 def test_every_contract_condition_is_registered_with_a_docstring() -> None:
     registered = entries("condition")
-    assert CONTRACT <= set(registered)
+    assert set(registered) >= CONTRACT
     for name in CONTRACT:
         assert registered[name].doc, name
 
@@ -111,7 +111,9 @@ def patterns() -> CrossingPatterns:
     return CrossingPatterns.load(MACHINES_DIR / "crossings.yaml")
 
 
-def turning_pico(patterns: CrossingPatterns, walls, choice: str, crossing: str, yaw_deg: float) -> Pico:
+def turning_pico(
+    patterns: CrossingPatterns, walls, choice: str, crossing: str, yaw_deg: float
+) -> Pico:
     pico = Pico(
         percept=percept_at(walls, 0.0, 0.0, math.radians(yaw_deg), noise_sigma_m=0.01),
         crossings=patterns,
@@ -135,7 +137,9 @@ def test_turn_complete_after_turning_back_in_a_dead_end(patterns: CrossingPatter
     assert c.turn_complete(turning_pico(patterns, walls, "back", "dead_end", 178.0))
 
 
-def test_turn_complete_needs_most_of_the_turn_where_views_repeat(patterns: CrossingPatterns) -> None:
+def test_turn_complete_needs_most_of_the_turn_where_views_repeat(
+    patterns: CrossingPatterns,
+) -> None:
     # A 4-way looks the same before and after a quarter turn: odometry must agree.
     walls = crossing_walls({"left", "right", "ahead"}, 1.0)
     pico = turning_pico(patterns, walls, "left", "four_way", 0.0)
@@ -147,7 +151,11 @@ def test_turn_complete_needs_most_of_the_turn_where_views_repeat(patterns: Cross
 def test_turn_complete_safety_bound_on_the_turned_angle(patterns: CrossingPatterns) -> None:
     # The minima say no (walls unlike any crossing), odometry says 125° of a 90° turn: stop.
     pico = Pico(percept=percept_of(pose=Pose(0.0, 0.0, math.radians(125.0))), crossings=patterns)
-    pico.memory.turn_choice, pico.memory.crossing, pico.memory.turn_start_yaw = "left", "t_crossing", 0.0
+    pico.memory.turn_choice, pico.memory.crossing, pico.memory.turn_start_yaw = (
+        "left",
+        "t_crossing",
+        0.0,
+    )
     assert c.turn_complete(pico, max_overshoot_deg=30.0)
     assert not c.turn_complete(pico, max_overshoot_deg=40.0)
     # A right turn's angle counts clockwise; a start wobble the wrong way is not a full turn.

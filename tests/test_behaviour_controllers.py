@@ -56,7 +56,7 @@ def test_follow_corridor_steers_towards_the_middle(y: float, yaw_deg: float, tur
 
 
 def test_follow_corridor_respects_its_caps() -> None:
-    pico = pico_seeing(corridor_walls(1.0), 0.0, 0.3, math.radians(40.0))
+    pico = pico_seeing(corridor_walls(1.0), 0.0, 0.3, math.radians(25.0))
     twist = follow_corridor(pico, gain=50.0, max_angular_rps=0.7, speed_mps=0.25)
     assert twist.angular_z == pytest.approx(-0.7)
     assert twist.linear_x == pytest.approx(0.25 * 0.5)  # slowed to half at full turn rate
@@ -195,7 +195,9 @@ def test_exit_crossing_equalises_the_minima_near_45_degrees() -> None:
     ("angle", "v_sign", "w_sign"),
     [(0.0, -1, 0), (45.0, -1, -1), (-45.0, -1, 1), (90.0, 0, -1), (135.0, 1, -1), (-120.0, 1, 1)],
 )
-def test_safety_escape_moves_away_from_the_closest_wall(angle: float, v_sign: int, w_sign: int) -> None:
+def test_safety_escape_moves_away_from_the_closest_wall(
+    angle: float, v_sign: int, w_sign: int
+) -> None:
     pico = pico_with_minima((angle, 0.2), (angle + 180.0 if angle < 0 else angle - 180.0, 0.9))
     twist = safety_escape(pico, speed_mps=0.05, angular_rps=0.4)
     assert np.sign(round(twist.linear_x, 9)) == v_sign

@@ -102,9 +102,7 @@ def test_a_t_crossing_seen_from_afar_is_not_yet_a_centre(patterns: CrossingPatte
     assert {s.crossing for x, s in ticks if x < -1.0} == {"corridor"}
 
 
-def _turn(
-    patterns: CrossingPatterns, name: str, choice: str, width: float, phi_deg: float
-) -> bool:
+def _turn(patterns: CrossingPatterns, name: str, choice: str, width: float, phi_deg: float) -> bool:
     sign = -1.0 if choice == "right" else 1.0
     percept = percept_at(
         crossing_walls(LAYOUTS[name], width), 0.0, 0.0, sign * math.radians(phi_deg), 0.01
@@ -234,7 +232,9 @@ patterns:
     ],
 )
 def test_bad_rules_are_errors(tmp_path: Path, rule: str, message: str) -> None:
-    path = _write(tmp_path, f"patterns:\n  - name: x\n    openings: [back]\n    match:\n      - {rule}\n")
+    path = _write(
+        tmp_path, f"patterns:\n  - name: x\n    openings: [back]\n    match:\n      - {rule}\n"
+    )
     with pytest.raises(InputError, match=message) as err:
         CrossingPatterns.load(path)
     assert str(err.value).startswith(f"{path}:5:")

@@ -39,7 +39,9 @@ def cast(segments: Sequence[Segment], x: float, y: float, yaw: float) -> np.ndar
     return np.where(hit, t, np.inf).min(axis=1).clip(max=RANGE_MAX)
 
 
-def crossing_walls(openings: Iterable[str], width_m: float = 1.0, arm_m: float = 3.0) -> list[Segment]:
+def crossing_walls(
+    openings: Iterable[str], width_m: float = 1.0, arm_m: float = 3.0
+) -> list[Segment]:
     """The walls of a crossing cell with the arriving corridor and an arm per open side.
 
     ``openings`` is a subset of {"ahead", "left", "right"}; arms are closed at ``arm_m``.
@@ -62,11 +64,15 @@ def crossing_walls(openings: Iterable[str], width_m: float = 1.0, arm_m: float =
     return walls
 
 
-def corridor_walls(width_m: float = 1.0, length_m: float = 6.0, offset_y: float = 0.0) -> list[Segment]:
+def corridor_walls(
+    width_m: float = 1.0, length_m: float = 6.0, offset_y: float = 0.0
+) -> list[Segment]:
     """Two parallel walls along x, from -length to +length, centred on y = offset_y."""
     h = 0.5 * width_m
-    return [(-length_m, offset_y + h, length_m, offset_y + h),
-            (-length_m, offset_y - h, length_m, offset_y - h)]
+    return [
+        (-length_m, offset_y + h, length_m, offset_y + h),
+        (-length_m, offset_y - h, length_m, offset_y - h),
+    ]
 
 
 def exit_walls(width_m: float = 1.0, length_m: float = 3.0) -> list[Segment]:
@@ -103,7 +109,11 @@ class Eye:
 
 
 def percept_at(
-    segments: Sequence[Segment], x: float, y: float = 0.0, yaw: float = 0.0, noise_sigma_m: float = 0.0
+    segments: Sequence[Segment],
+    x: float,
+    y: float = 0.0,
+    yaw: float = 0.0,
+    noise_sigma_m: float = 0.0,
 ) -> Percept:
     return Eye(segments, noise_sigma_m).settle(x, y, yaw)
 

@@ -268,3 +268,25 @@ def test_check_reports_a_crossing_region_outside_the_field_of_view(tmp_path: Pat
     errs = [str(e) for e in check_machines([tmp_path])]
     assert len(errs) == 1 and errs[0].startswith(f"{tmp_path}/crossings.yaml:")
     assert "field of view" in errs[0] or "view" in errs[0]
+
+
+def test_yaml_parameters_equal_the_registered_defaults() -> None:
+    # The YAML is the source of truth; the Python defaults must not silently disagree with it.
+    from pico_fsm.fsm import registry
+
+    spec = Behaviour.load().spec
+    calls = [
+        c for st in spec.iter_states() for c in (st.controller, *st.on_enter, *st.on_exit) if c
+    ]
+    for t in spec.transitions:
+        calls += [*t.conditions, *t.unless, *t.before, *t.after]
+    checked = 0
+    for call in calls:
+        entry = registry.lookup(call.kind, call.name)
+        assert entry is not None
+        for key, value in call.params.items():
+            if key in call.shown:  # state names have no default
+                continue
+            assert entry.params[key][1] == value, f"{call.kind} {call.name}.{key}"
+            checked += 1
+    assert checked > 40

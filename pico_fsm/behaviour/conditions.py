@@ -24,8 +24,10 @@ def _between(pico: Pico, angle_tolerance_deg: float, max_distance_m: float) -> b
 
 
 @condition("between_walls")
-def between_walls(pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0) -> bool:
-    """Two minima within max_distance, one left one right, 180° ± tolerance apart (between walls)."""
+def between_walls(
+    pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0
+) -> bool:
+    """Two minima within max_distance, one left one right, 180° ± tolerance apart."""
     return _between(pico, angle_tolerance_deg, max_distance_m)
 
 

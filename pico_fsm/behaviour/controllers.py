@@ -107,7 +107,9 @@ def follow_corridor(
     if pair is None:
         return Twist(linear_x=0.5 * speed_mps)
     _, offset, heading = corridor_state(*pair)
-    return drive(steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down)
+    return drive(
+        steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down
+    )
 
 
 @controller("enter_crossing")
@@ -153,7 +155,9 @@ def enter_crossing(
         if corners is None:
             return Twist(linear_x=speed_mps)
         offset, heading = pair_state(*corners)
-    return drive(steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down)
+    return drive(
+        steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down
+    )
 
 
 @controller("turn_in_place")

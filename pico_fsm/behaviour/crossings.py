@@ -37,8 +37,8 @@ from typing import Literal
 
 import numpy as np
 
-from pico_fsm.config import Doc, Override, apply_overrides, build, load_yaml
 from pico_fsm.behaviour.geometry import fraction_beyond, fraction_within, minima_in
+from pico_fsm.config import Doc, Override, apply_overrides, build, load_yaml
 from pico_fsm.messages import Directions, Percept, Situation
 
 Direction = Literal["right", "ahead", "left", "back"]
@@ -116,12 +116,16 @@ def _check_rule(rule: Rule, doc: Doc, path: tuple, fov_deg: tuple[float, float])
         if kind not in ("minimum", "no_minimum"):
             raise doc.error((*path, "distance"), f"'distance' applies to minimum rules, not {kind}")
         if not 0.0 <= rule.distance[0] <= rule.distance[1]:
-            raise doc.error((*path, "distance"), "distance must be [low, high] with 0 <= low <= high")
+            raise doc.error(
+                (*path, "distance"), "distance must be [low, high] with 0 <= low <= high"
+            )
     for key, kind_ok in (("beyond", "free"), ("within", "blocked")):
         if getattr(rule, key) is not None and kind != kind_ok:
             raise doc.error((*path, key), f"'{key}' applies to {kind_ok} rules, not {kind}")
     if rule.fraction is not None and kind not in ("free", "blocked"):
-        raise doc.error((*path, "fraction"), f"'fraction' applies to free/blocked rules, not {kind}")
+        raise doc.error(
+            (*path, "fraction"), f"'fraction' applies to free/blocked rules, not {kind}"
+        )
 
 
 def _check(spec: CrossingsFile, doc: Doc, fov_deg: tuple[float, float]) -> None:
@@ -146,7 +150,9 @@ def _check(spec: CrossingsFile, doc: Doc, fov_deg: tuple[float, float]) -> None:
         for choice, rules in p.turn_complete.items():
             where = (*path, "turn_complete", choice)
             if choice not in Directions:
-                raise doc.error(where, f"unknown choice '{choice}'; expected one of {list(Directions)}")
+                raise doc.error(
+                    where, f"unknown choice '{choice}'; expected one of {list(Directions)}"
+                )
             if choice not in p.openings:
                 raise doc.error(where, f"'{choice}' is not among the openings of '{p.name}'")
             for j, rule in enumerate(rules):
@@ -224,7 +230,10 @@ class CrossingPatterns:
             if self.all_hold(p.match, percept, w):
                 at_centre = p.crossing and bool(p.centre) and self.all_hold(p.centre, percept, w)
                 return Situation(
-                    crossing=p.name, openings=frozenset(p.openings), at_centre=at_centre, code=p.code
+                    crossing=p.name,
+                    openings=frozenset(p.openings),
+                    at_centre=at_centre,
+                    code=p.code,
                 )
         return Situation()
 
@@ -251,7 +260,11 @@ class CrossingPatterns:
 
 
 def usable_fov_rad(
-    angle_min: float, angle_increment: float, beams: int, ignore_first: int = 0, ignore_last: int = 0
+    angle_min: float,
+    angle_increment: float,
+    beams: int,
+    ignore_first: int = 0,
+    ignore_last: int = 0,
 ) -> tuple[float, float]:
     """The field of view perception actually uses, from the scan geometry and ignored beams."""
     return (

@@ -1,0 +1,116 @@
+"""Named actions: what they write to memory and what they tell the Mapper."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_behaviour_scene import corridor_walls, crossing_walls, percept_at
+
+from pico_fsm.behaviour import actions as a
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.fsm.registry import entries
+from pico_fsm.messages import Pose, Situation
+
+T_CROSSING = Situation("t_crossing", frozenset({"left", "right", "back"}), True, (3, 1, 0, 1))
+FOUR_WAY = Situation("four_way", frozenset({"left", "right", "ahead", "back"}), True, (3, 1, 1, 1))
+DEAD_END = Situation("dead_end", frozenset({"back"}), True, (3, 0, 0, 0))
+
+
+def test_every_contract_action_is_registered() -> None:
+    names = {"remember_width", "record_crossing", "choose_direction", "start_turn", "turn_back",
+             "mark_state_entry"}  # fmt: skip
+    assert names <= set(entries("action"))
+
+
+@pytest.mark.parametrize("width", [0.8, 1.2])
+def test_remember_width_from_the_wall_pair(width: float) -> None:
+    pico = Pico(percept=percept_at(corridor_walls(width), 0.0, 0.12, math.radians(6.0)))
+    a.remember_width(pico)
+    assert pico.memory.corridor_width_m == pytest.approx(width, abs=0.01)
+
+
+def test_remember_width_at_the_mouth_of_a_crossing_uses_the_corners() -> None:
+    # Inside the T's cell the pair is gone; the corners' lateral distances still give the width.
+    pico = Pico(percept=percept_at(crossing_walls({"left", "right"}, 1.0), -0.35, 0.05))
+    a.remember_width(pico)
+    assert pico.memory.corridor_width_m == pytest.approx(1.0, abs=0.03)
+
+
+def test_record_crossing_and_turn_bookkeeping() -> None:
+    pico = Pico(situation=T_CROSSING, percept=percept_at(corridor_walls(1.0), 0.0, 0.0, 0.4))
+    pico.percept = type(pico.percept)(3.5, pico.percept.extrema, pico.percept.ranges,
+                                      pico.percept.angles, Pose(1.0, 2.0, 0.4))  # fmt: skip
+    a.record_crossing(pico)
+    a.start_turn(pico)
+    a.mark_state_entry(pico)
+    assert pico.memory.crossing == "t_crossing"
+    assert pico.memory.turn_start_yaw == pytest.approx(0.4)
+    assert pico.memory.state_entered_t == 3.5
+
+
+@pytest.mark.parametrize(
+    ("strategy", "situation", "expected"),
+    [
+        ("right_first", T_CROSSING, "right"),
+        ("left_first", T_CROSSING, "left"),
+        ("straight_first", FOUR_WAY, "ahead"),
+        ("straight_first", T_CROSSING, "right"),
+    ],
+)
+def test_choose_direction_by_strategy_without_a_mapper(strategy, situation, expected) -> None:
+    pico = Pico(situation=situation)
+    a.choose_direction(pico, strategy=strategy)
+    assert pico.memory.turn_choice == expected
+
+
+def test_balanced_alternates_and_random_uses_the_run_generator() -> None:
+    pico = Pico(situation=T_CROSSING)
+    picks = []
+    for _ in range(4):
+        a.choose_direction(pico, strategy="balanced")
+        picks.append(pico.memory.turn_choice)
+    assert picks == ["right", "left", "right", "left"]
+
+    def draws(seed: int) -> list[str]:
+        p = Pico(situation=FOUR_WAY)
+        p.memory.extra["rng"] = np.random.default_rng(seed)
+        out = []
+        for _ in range(12):
+            a.choose_direction(p, strategy="random")
+            out.append(p.memory.turn_choice)
+        return out
+
+    assert draws(5) == draws(5)
+    assert set(draws(5)) == {"left", "right", "ahead"}
+
+
+def test_choose_direction_asks_the_mapper_and_reports_the_turn() -> None:
+    mapper = Mapper("right_first")
+    pico = Pico(situation=T_CROSSING, mapper=mapper, percept=percept_at(corridor_walls(1.0), 0.0))
+    a.choose_direction(pico, strategy="left_first")
+    assert pico.memory.turn_choice == "left"
+    # The T [3, 1, 0, 1] was pushed and rewritten as if arriving back along the left branch:
+    # where PICO came from is now on the right, the unexplored branch ahead, the wall left.
+    assert mapper.nodes[-1] == [3, 2, 1, 0]
+    assert len(mapper.nodes) == 2
+
+
+def test_dead_end_turns_back_and_marks_the_mapper() -> None:
+    mapper = Mapper("right_first")
+    pico = Pico(situation=T_CROSSING, mapper=mapper, percept=percept_at(corridor_walls(1.0), 0.0))
+    a.choose_direction(pico)
+    assert pico.memory.turn_choice == "right"
+    pico.situation = DEAD_END
+    a.choose_direction(pico)  # a dead end asks nothing: it is turn_back
+    assert pico.memory.turn_choice == "back"
+    assert mapper.returning
+    assert mapper.nodes[-1] == [4, 0, 1, 2]  # the right branch taken is now a dead end
+
+
+def test_turn_back_without_a_mapper() -> None:
+    pico = Pico(situation=DEAD_END)
+    a.turn_back(pico)
+    assert pico.memory.turn_choice == "back"
