@@ -38,3 +38,8 @@ extrema:
   # range_max) is one extremum at its middle instead of one wherever the noise dips.
   plateau_tolerance_m: 0.001
   min_prominence_m: 0.0   # drop extrema shallower than this; 0 keeps all
+  # An extremum needs valid beams at least this far away on both sides (inside its window). The
+  # last beams before the ignored ones are barely smoothed (their windows shrink to nothing), so
+  # without a margin noise there makes extrema of a slope running out of view; a wall whose
+  # nearest point lies right at the edge of view still shows as a minimum just inside it.
+  edge_margin_deg: 2.0    # 8 samples at 0.25°

@@ -101,12 +101,11 @@ def test_bench_agrees_with_the_per_index_loops_and_prints_json_last(extra, capsy
     )
 
 
-@pytest.mark.parametrize("h", [1, 7, 40, 500])
-def test_outer_half_window_check_matches_a_loop(h: int) -> None:
+@pytest.mark.parametrize("h, k", [(1, 1), (7, 1), (40, 8), (40, 20), (500, 3)])
+def test_edge_margin_check_matches_a_loop(h: int, k: int) -> None:
     valid = np.random.default_rng(h).random(300) > 0.9
-    k = (h + 1) // 2
     expected = [
         any(valid[max(i - h, 0) : max(i - k + 1, 0)]) and any(valid[i + k : i + h + 1])
         for i in range(300)
     ]
-    assert _seen_both_sides(valid, h).tolist() == expected
+    assert _seen_both_sides(valid, h, k).tolist() == expected

@@ -235,3 +235,19 @@ def test_the_same_dust_burst_with_the_mean_does_change_the_minima_ahead() -> Non
     ahead = near(clean, 0.0, tol_deg=8.0)
     assert len(ahead) == 1 and ahead[0].distance == pytest.approx(3.0, abs=0.02)
     assert [m.index for m in dusty] != [m.index for m in clean]
+
+
+def test_noise_on_the_last_barely_smoothed_beams_makes_no_extremum_at_the_edges() -> None:
+    pipeline = Pipeline()
+    edge = set(range(20, 28)) | set(range(1053, 1061))  # within 2° of the used beams' ends
+    for scan in noisy_scans(corridor(0.45, 0.45), count=20, seed=11):
+        ex = pipeline.process(scan).extrema
+        assert not edge & {e.index for e in ex.minima + ex.maxima}
+
+
+def test_a_wall_whose_nearest_point_is_at_the_edge_of_view_still_shows_a_minimum() -> None:
+    # Turned 37° left 0.3 m off centre: the right wall's foot is at -127°, 2° inside the used
+    # beams (which end at -130°), well inside the extremum half-window of 10°.
+    extrema = run_scans(Pipeline(), noisy_scans(corridor(0.5, 0.5), pose=(0.0, 0.3, 0.65)))
+    right = near(extrema.minima, -127.0, tol_deg=2.0)
+    assert len(right) == 1 and right[0].distance == pytest.approx(0.8, abs=0.02)

@@ -122,13 +122,14 @@ class Baseline:
             else:
                 averaged.append(sum(column) / len(column))
         h = max(1, half_window(e.window_deg, inc))
-        minima, maxima = self._extrema(averaged, valid, h, e.plateau_tolerance_m)
+        k = min(max(1, round(math.radians(e.edge_margin_deg) / inc)), h)
+        minima, maxima = self._extrema(averaged, valid, h, e.plateau_tolerance_m, k)
         if e.min_prominence_m > 0.0:
             raise NotImplementedError("the baseline covers min_prominence_m = 0")
         return smoothed, averaged, minima, maxima
 
     @staticmethod
-    def _extrema(a: list[float], valid: list[bool], h: int, tol: float):  # type: ignore[no-untyped-def]
+    def _extrema(a: list[float], valid: list[bool], h: int, tol: float, k: int):  # type: ignore[no-untyped-def]
         n = len(a)
         lo, hi = [math.inf] * n, [-math.inf] * n
         cmin, cmax = [], []
@@ -137,7 +138,7 @@ class Baseline:
                 continue
             window = [a[j] for j in range(max(i - h, 0), min(i + h, n - 1) + 1) if valid[j]]
             lo[i], hi[i] = min(window), max(window)
-            k = (h + 1) // 2  # the outer half of the window on each side
+            # valid beams at least k away on each side, inside the window
             left = any(valid[j] for j in range(max(i - h, 0), max(i - k + 1, 0)))
             right = any(valid[j] for j in range(i + k, min(i + h, n - 1) + 1))
             if left and right:

@@ -6,7 +6,7 @@ import logging
 import math
 from typing import Any
 
-from pico_fsm.behaviour.geometry import HALF_PI, near_minima, nearest_to_angle, opposite_pair
+from pico_fsm.behaviour.geometry import HALF_PI, minima_in, near_minima, opposite_pair
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
 from pico_fsm.fsm.registry import action
@@ -22,27 +22,32 @@ def remember_width(
     pico: Pico,
     angle_tolerance_deg: float = 15.0,
     max_distance_m: float = 1.0,
+    width_tolerance: float = 0.25,
     side_window_deg: float = 50.0,
 ) -> None:
     """Store the corridor width d_left + d_right (for one-wall centring in Enter Crossing).
 
-    From the wall pair ~180° apart when there is one; else (the pair just broke up at the mouth
-    of a crossing) from the lateral distances d·|sin θ| of the minima nearest ±90° on each side,
-    which a corner minimum still gives exactly. Unchanged when neither side has a minimum.
+    From the wall pair ~180° apart when there is one (as ``between_walls`` finds it: within
+    ``width_tolerance`` of the width already remembered, so a corner cannot corrupt it). The
+    first time, when the pair has already broken up at the mouth of a crossing, from the lateral
+    distances d·|sin θ| of the wall ends PICO is passing: on each side the minimum nearest to 90°
+    between 90° − angle_tolerance and 90° + side_window. Otherwise unchanged.
     """
     if pico.percept is None:
         return
     minima = near_minima(pico.percept.extrema.minima, max_distance_m)
-    pair = opposite_pair(minima, math.radians(angle_tolerance_deg))
+    tol = math.radians(angle_tolerance_deg)
+    pair = opposite_pair(minima, tol, pico.memory.corridor_width_m, width_tolerance)
     if pair is not None:
         pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
         return
-    window = math.radians(side_window_deg)
-    left = nearest_to_angle(minima, HALF_PI, window)
-    right = nearest_to_angle(minima, -HALF_PI, window)
-    if left is not None and right is not None:
-        lateral = [abs(m.distance * math.sin(m.angle)) for m in (left, right)]
-        pico.memory.corridor_width_m = lateral[0] + lateral[1]
+    if pico.memory.corridor_width_m is not None:
+        return
+    lo, hi = HALF_PI - tol, HALF_PI + math.radians(side_window_deg)
+    sides = [minima_in(minima, lo, hi), minima_in(minima, -hi, -lo)]
+    ends = [min(side, key=lambda m: abs(abs(m.angle) - HALF_PI), default=None) for side in sides]
+    if ends[0] is not None and ends[1] is not None:
+        pico.memory.corridor_width_m = sum(abs(m.distance * math.sin(m.angle)) for m in ends)
 
 
 @action("record_crossing")

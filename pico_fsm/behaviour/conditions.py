@@ -16,27 +16,43 @@ from pico_fsm.fsm.registry import condition
 PROGRESS_YAW = "progress_yaw"  # memory.extra: odometry yaw at the last progress (stuck)
 
 
-def _between(pico: Pico, angle_tolerance_deg: float, max_distance_m: float) -> bool:
+def _between(
+    pico: Pico, angle_tolerance_deg: float, max_distance_m: float, width_tolerance: float
+) -> bool:
     if pico.percept is None:
         return False
     minima = near_minima(pico.percept.extrema.minima, max_distance_m)
-    return opposite_pair(minima, math.radians(angle_tolerance_deg)) is not None
+    tol = math.radians(angle_tolerance_deg)
+    width = pico.memory.corridor_width_m
+    return opposite_pair(minima, tol, width, width_tolerance) is not None
 
 
 @condition("between_walls")
 def between_walls(
-    pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0
+    pico: Pico,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    width_tolerance: float = 0.25,
 ) -> bool:
-    """Two minima within max_distance, one left one right, 180° ± tolerance apart."""
-    return _between(pico, angle_tolerance_deg, max_distance_m)
+    """Two minima within max_distance, one left one right, 180° ± tolerance apart.
+
+    Once a corridor width is remembered, the pair must span it within ``width_tolerance`` (a
+    fraction; 0 disables): an opening's corner also passes ±90°, but farther than the wall.
+    """
+    return _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance)
 
 
 @condition("entering_crossing")
 def entering_crossing(
-    pico: Pico, angle_tolerance_deg: float = 15.0, max_distance_m: float = 1.0
+    pico: Pico,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    width_tolerance: float = 0.25,
 ) -> bool:
     """No left/right minimum pair 180° ± tolerance apart any more: PICO enters a crossing."""
-    return pico.percept is not None and not _between(pico, angle_tolerance_deg, max_distance_m)
+    if pico.percept is None:
+        return False
+    return not _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance)
 
 
 @condition("wall_too_close")

@@ -97,13 +97,17 @@ def follow_corridor(
     max_distance_m: float = 1.0,
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
+    width_tolerance: float = 0.25,
 ) -> Twist:
     """Normal Driving: centre between the two walls ~180° apart (the seed's exponential decay).
 
     beta (1/m) sets how fast the offset decays per metre driven, gain (1/s) how hard the heading
-    follows; without a wall pair PICO drives straight on, slowly.
+    follows; without a wall pair PICO drives straight on, slowly. The pair is chosen as in
+    ``between_walls`` (same tolerances).
     """
-    pair = opposite_pair(_minima(pico, max_distance_m), math.radians(angle_tolerance_deg))
+    minima = _minima(pico, max_distance_m)
+    tol = math.radians(angle_tolerance_deg)
+    pair = opposite_pair(minima, tol, pico.memory.corridor_width_m, width_tolerance)
     if pair is None:
         return Twist(linear_x=0.5 * speed_mps)
     _, offset, heading = corridor_state(*pair)
@@ -127,25 +131,30 @@ def enter_crossing(
     default_width_m: float = 1.0,
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
+    max_wall_factor: float = 0.75,
 ) -> Twist:
     """Enter Crossing: drive straight into the middle of the crossing (the seed's three cases).
 
     Wall ahead (a minimum near 0°): keep it at 0°. One side wall only (near ±90°): centre on it
-    with the remembered corridor width. Otherwise: centre between the two front corner minima.
+    with the remembered corridor width (a side wall lies within ``max_wall_factor`` × width).
+    Otherwise: centre between the two front corner minima.
     """
     minima = _minima(pico, max_distance_m)
     front = nearest_to_angle(minima, 0.0, math.radians(front_window_deg))
     if front is not None:
         return drive(gain * front.angle, speed_mps, max_angular_rps, slow_down)
+    width = pico.memory.corridor_width_m or default_width_m
+    # A side wall is a minimum near ±90° at a plausible distance for this corridor (far walls
+    # seen through an opening are not); of two, the one closer to square is the real wall.
+    walls = minima_in(minima, -math.inf, math.inf, 0.0, max_wall_factor * width)
     window = math.radians(side_window_deg)
-    left = nearest_to_angle(minima, HALF_PI, window)
-    right = nearest_to_angle(minima, -HALF_PI, window)
-    if left is not None and right is not None:  # keep the one closer to square: the real wall
+    left = nearest_to_angle(walls, HALF_PI, window)
+    right = nearest_to_angle(walls, -HALF_PI, window)
+    if left is not None and right is not None:
         if abs(left.angle - HALF_PI) <= abs(right.angle + HALF_PI):
             right = None
         else:
             left = None
-    width = pico.memory.corridor_width_m or default_width_m
     if right is not None:
         offset, heading = one_wall_state(right, "right", width)
     elif left is not None:

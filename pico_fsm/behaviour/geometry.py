@@ -72,12 +72,23 @@ def closest(minima: Iterable[Extremum]) -> Extremum | None:
 
 
 def opposite_pair(
-    minima: Sequence[Extremum], tolerance_rad: float
+    minima: Sequence[Extremum],
+    tolerance_rad: float,
+    width_m: float | None = None,
+    width_tolerance: float = 0.0,
 ) -> tuple[Extremum, Extremum] | None:
     """A left and a right minimum whose angles differ by 180° ± tolerance (the seed's "between
-    walls" test), the pair closest to 180° apart; None if there is none."""
+    walls" test), the pair closest to 180° apart; None if there is none.
+
+    With a remembered corridor ``width_m`` and ``width_tolerance`` > 0, the pair must also span
+    that width within the tolerance (a fraction): the convex corner of an opening passes ±90°
+    too, but farther away than the wall it replaces.
+    """
     best: tuple[Extremum, Extremum] | None = None
     best_err = math.inf
+    check = width_m is not None and width_m > 0.0 and width_tolerance > 0.0
+    expected = width_m if width_m is not None else 0.0
+    slack = width_tolerance * expected
     for left in minima:
         if left.angle <= 0.0:
             continue
@@ -85,8 +96,11 @@ def opposite_pair(
             if right.angle >= 0.0:
                 continue
             err = abs((left.angle - right.angle) - math.pi)
-            if err <= tolerance_rad and err < best_err:
-                best, best_err = (left, right), err
+            if err > tolerance_rad or err >= best_err:
+                continue
+            if check and abs(left.distance + right.distance - expected) > slack:
+                continue
+            best, best_err = (left, right), err
     return best
 
 

@@ -19,7 +19,7 @@ def add_maze_argument(parser: argparse.ArgumentParser) -> None:
 def add_set_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-        help="override one YAML value for this run, e.g. perception.smoothing.window_far=31",
+        help="override one YAML value for this run, e.g. perception.smoothing.window_far_deg=7.5",
     )
 
 

@@ -1,9 +1,9 @@
 """The seed's Determine Position node: local minima and maxima of the averaged scan.
 
 Index i is a minimum when its value is the smallest (within ``plateau_tolerance_m``) of the valid
-values in a constant window centred on it, and valid values exist in the outer half of that window
-on each side (a slope running into the end of the scan is not a minimum: the true one is out of
-view).
+values in a constant window centred on it, and the window holds valid values at least
+``edge_margin_deg`` away on each side (a slope running into the end of the scan is not a minimum:
+the true one is out of view).
 Candidates closer together than the half-window are one plateau (the seed: "extrema next to each
 other with the same distance are taken into account once"); its middle candidate stands for it,
 unless its whole surroundings are flat (then it is neither a minimum nor a maximum).
@@ -46,25 +46,25 @@ def sliding_max(a: np.ndarray, h: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=8)
-def _side_bounds(n: int, h: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per index, [start, end) of the outer half of its window on each side (clipped)."""
+def _side_bounds(n: int, h: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per index, [start, end) of the part of its window at least ``k`` away, on each side."""
     index = np.arange(n)
-    k = (h + 1) // 2
     bounds = (index - h, index - k + 1, index + k, index + h + 1)
     return tuple(np.clip(b, 0, n) for b in bounds)  # type: ignore[return-value]
 
 
-def _seen_both_sides(valid: np.ndarray, h: int) -> np.ndarray:
-    """True where index i has a valid index in the outer half of its window on each side.
+def _seen_both_sides(valid: np.ndarray, h: int, k: int = 1) -> np.ndarray:
+    """True where index i has a valid index at a distance in [k, h] on each side.
 
-    An extremum must beat its neighbours over at least half a window each way: a slope running
-    into the end of the used beams (or into a masked stretch) is not one, however the noise
-    falls on its last few samples.
+    The last beams before the ignored ones are barely smoothed (their windows shrink to nothing),
+    so noise there would make extrema of a slope running out of view; ``k`` > 1 asks for valid
+    beams a little beyond them first.
     """
     n = valid.shape[0]
-    counts = np.zeros(n + 1, dtype=np.intp)  # counts[k]: valid indices below k
+    counts = np.zeros(n + 1, dtype=np.intp)  # counts[j]: valid indices below j
     np.cumsum(valid, out=counts[1:])
-    l0, l1, r0, r1 = _side_bounds(n, max(h, 1))
+    h = max(h, 1)
+    l0, l1, r0, r1 = _side_bounds(n, h, min(max(k, 1), h))
     return (counts[l1] > counts[l0]) & (counts[r1] > counts[r0])
 
 
@@ -111,12 +111,20 @@ def prominence(a: np.ndarray, valid: np.ndarray, i: int, tolerance: float = 0.0)
 
 
 def extremum_indices(
-    a: np.ndarray, valid: np.ndarray, h: int, tolerance: float = 0.0, min_prominence: float = 0.0
+    a: np.ndarray,
+    valid: np.ndarray,
+    h: int,
+    tolerance: float = 0.0,
+    min_prominence: float = 0.0,
+    margin: int = 1,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Indices of the local minima and of the local maxima of ``a`` (ascending)."""
+    """Indices of the local minima and of the local maxima of ``a`` (ascending).
+
+    ``h``: half-window, ``margin``: how far (samples) valid beams must exist on both sides.
+    """
     lo = sliding_min(np.where(valid, a, np.inf), h)
     hi = sliding_max(np.where(valid, a, -np.inf), h)
-    both_sides = valid & _seen_both_sides(valid, h)
+    both_sides = valid & _seen_both_sides(valid, h, margin)
     minima = _one_per_plateau(
         np.flatnonzero(both_sides & (a <= lo + tolerance)), lo, hi, h, tolerance
     )
@@ -143,14 +151,16 @@ def find_extrema(
     params: ExtremaParams,
     h: int,
     stamp: float = 0.0,
+    margin: int = 1,
 ) -> Extrema:
     """The Determine Position node's message for one averaged scan.
 
     ``h`` is the half-window in samples (``half_window(params.window_deg, angle_increment)``);
-    ``valid`` marks the indices that may be extrema (not ignored, not masked).
+    ``margin`` is ``edge_margin_deg`` in samples; ``valid`` marks the indices that may be
+    extrema (not ignored, not masked).
     """
     minima, maxima = extremum_indices(
-        averaged, valid, h, params.plateau_tolerance_m, params.min_prominence_m
+        averaged, valid, h, params.plateau_tolerance_m, params.min_prominence_m, margin
     )
 
     def message(indices: np.ndarray) -> tuple[Extremum, ...]:

@@ -52,6 +52,7 @@ class ExtremaParams:
     window_deg: float = field(default=20.0, metadata=_WINDOW)  # full width, centred
     plateau_tolerance_m: float = field(default=0.001, metadata=_POS)
     min_prominence_m: float = field(default=0.0, metadata=_POS)  # 0: off
+    edge_margin_deg: float = field(default=2.0, metadata=_WINDOW)  # valid beams this far each side
 
 
 @dataclass(frozen=True)

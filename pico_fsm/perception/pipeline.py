@@ -44,6 +44,7 @@ class ScanGeometry:
     angles: np.ndarray
     smoothing: SmoothingGeometry
     extrema_h: int  # half-window of the extremum check, samples
+    extrema_margin: int  # edge margin of the extremum check, samples
 
 
 def scan_geometry(scan: LaserScan, params: PerceptionParams) -> ScanGeometry:
@@ -76,6 +77,7 @@ def scan_geometry(scan: LaserScan, params: PerceptionParams) -> ScanGeometry:
         angles=a0 + inc * np.arange(n),
         smoothing=smoothing_geometry(n, inc, s),
         extrema_h=max(1, half_window(params.extrema.window_deg, inc)),  # at least 3 samples
+        extrema_margin=max(1, round(math.radians(params.extrema.edge_margin_deg) / inc)),
     )
 
 
@@ -108,7 +110,9 @@ class Pipeline:
         valid &= ~geo.smoothing.ignored
         smoothed = smooth(values, valid, p.smoothing, geo.smoothing)
         averaged = self.averager.push(smoothed)
-        extrema = find_extrema(averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp)
+        extrema = find_extrema(
+            averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp, geo.extrema_margin
+        )
         return PerceptionResult(
             raw=values,
             smoothed=smoothed,
