@@ -17,7 +17,7 @@ run: $(STAMP)
 	$(BIN)/pico-fsm run
 
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
 
 lint: $(STAMP)
 	$(BIN)/ruff check pico_fsm tests tools

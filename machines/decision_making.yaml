@@ -25,7 +25,7 @@ states:
     on_enter:
       - record_crossing
       - name: choose_direction
-        params: {strategy: right_first}  # right_first, left_first, straight_first, balanced, random
+        params: {strategy: right_first}  # right_first, left_first, straight_first, first_exit, balanced, random
 
   - name: Turning
     description: Drive message 0 — turn on the spot towards the chosen opening.

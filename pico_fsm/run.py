@@ -150,7 +150,9 @@ class Session:
         params = load_run_params(machines_dir, overrides)
         sim_config = load_sim_config(Path(machines_dir) / "robot.yaml", overrides)
         world = World(maze, sim_config, rng)
-        pipeline = Pipeline(load_perception_params(Path(machines_dir) / "perception.yaml", overrides))
+        pipeline = Pipeline(
+            load_perception_params(Path(machines_dir) / "perception.yaml", overrides)
+        )
         factory = behaviour_factory or Behaviour.load
         extra = {"replay": replay} if replay is not None else {}
         behaviour = factory(machines_dir=Path(machines_dir), overrides=overrides, rng=rng, **extra)
@@ -229,7 +231,7 @@ def run_episode(
     ep.collisions = [_collision_dict(c) for c in world.collisions]
     ep.min_clearance_m = world.min_clearance_m
     ep.crossings = list(behaviour.crossings_log)
-    mapper = getattr(behaviour, "mapper", None)
+    mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
     ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
     ep.states_visited = list(behaviour.states_visited)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}

@@ -214,8 +214,13 @@ def maze_for(scenario: Scenario, width_m: float) -> Maze:
     wall = scenario.maze.wall_thickness_m
     line, col = scenario.grid_at
     return maze_from_grid(
-        scenario.maze.grid, width_m + wall, wall, name=scenario.name,
-        source=scenario.file or scenario.name, first_line=line, first_col=col,
+        scenario.maze.grid,
+        width_m + wall,
+        wall,
+        name=scenario.name,
+        source=scenario.file or scenario.name,
+        first_line=line,
+        first_col=col,
     )
 
 
@@ -316,8 +321,11 @@ def lateral_offsets(maze: Maze, trajectory: list[Any]) -> list[tuple[float, floa
 
 
 def _judge_centring(cfg: Centring, maze: Maze, episode: Any) -> list[str]:
-    offs = [(t, o) for t, o in lateral_offsets(maze, episode.trajectory)
-            if cfg.until_s is None or t <= cfg.until_s]
+    offs = [
+        (t, o)
+        for t, o in lateral_offsets(maze, episode.trajectory)
+        if cfg.until_s is None or t <= cfg.until_s
+    ]
     if not offs:
         return ["no trajectory to judge centring"]
     out = []
@@ -329,7 +337,9 @@ def _judge_centring(cfg: Centring, maze: Maze, episode: Any) -> list[str]:
     if not late:
         out.append(f"run ended before the settling time {cfg.settle_s} s")
     elif max(late) > cfg.tolerance_m:
-        out.append(f"offset {max(late) * 100:.1f} cm after {cfg.settle_s} s (> {cfg.tolerance_m * 100:.0f} cm)")
+        out.append(
+            f"offset {max(late) * 100:.1f} cm after {cfg.settle_s} s (> {cfg.tolerance_m * 100:.0f} cm)"
+        )
     return out
 
 

@@ -45,9 +45,11 @@ def test_between_walls_in_a_corridor_and_entering_at_a_t_crossing() -> None:
 
 def test_between_walls_tolerance_and_distance() -> None:
     pico = Pico(percept=percept_of((100.0, 0.5), (-90.0, 0.5)))  # 190° apart
-    assert not c.between_walls(pico, angle_tolerance_deg=5.0)
-    assert c.between_walls(pico, angle_tolerance_deg=12.0)
-    assert not c.between_walls(pico, angle_tolerance_deg=12.0, max_distance_m=0.4)
+    feet = {"foot_span_deg": 0.0}  # bare minima, no ranges around them
+    assert not c.between_walls(pico, angle_tolerance_deg=5.0, **feet)
+    assert c.between_walls(pico, angle_tolerance_deg=12.0, **feet)
+    assert not c.between_walls(pico, angle_tolerance_deg=12.0, max_distance_m=0.4, **feet)
+    assert not c.between_walls(pico, angle_tolerance_deg=12.0)  # no wall around these minima
     assert not c.entering_crossing(Pico())  # no percept yet: nothing to decide
 
 

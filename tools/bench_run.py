@@ -29,8 +29,14 @@ def _once(args: argparse.Namespace) -> dict:
         sc = load_scenario(args.scenario)
         _, ep = run_case(Case(sc, args.width, args.seed))
         name = f"{sc.name}@{args.width:g}m"
-    return {"run": name, "solved": ep.solved, "sim_time_s": ep.sim_time_s,
-            "wall_time_s": ep.wall_time_s, "ticks": ep.ticks, "stages": ep.stage_ms_per_tick}
+    return {
+        "run": name,
+        "solved": ep.solved,
+        "sim_time_s": ep.sim_time_s,
+        "wall_time_s": ep.wall_time_s,
+        "ticks": ep.ticks,
+        "stages": ep.stage_ms_per_tick,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -57,8 +63,10 @@ def main(argv: list[str] | None = None) -> int:
         "repeats": len(runs),
     }
     split = ", ".join(f"{k} {v:.3f}" for k, v in out["split_ms_per_tick"].items())
-    print(f"{out['run']}: {out['sim_time_s']} s simulated in {out['wall_time_s']} s wall = "
-          f"{out['real_time_factor']}x real time; {ms_per_tick:.3f} ms/tick ({split} ms)")
+    print(
+        f"{out['run']}: {out['sim_time_s']} s simulated in {out['wall_time_s']} s wall = "
+        f"{out['real_time_factor']}x real time; {ms_per_tick:.3f} ms/tick ({split} ms)"
+    )
     if args.json:
         print(json.dumps(out))
     sys.stdout.flush()

@@ -6,7 +6,7 @@ import logging
 import math
 from typing import Any
 
-from pico_fsm.behaviour.geometry import HALF_PI, minima_in, near_minima, opposite_pair
+from pico_fsm.behaviour.geometry import HALF_PI, minima_in, near_minima, opposite_pair, wall_feet
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
 from pico_fsm.fsm.registry import action
@@ -24,6 +24,7 @@ def remember_width(
     max_distance_m: float = 1.0,
     width_tolerance: float = 0.25,
     side_window_deg: float = 50.0,
+    foot_span_deg: float = 10.0,
 ) -> None:
     """Store the corridor width d_left + d_right (for one-wall centring in Enter Crossing).
 
@@ -35,9 +36,11 @@ def remember_width(
     """
     if pico.percept is None:
         return
-    minima = near_minima(pico.percept.extrema.minima, max_distance_m)
+    p = pico.percept
+    minima = near_minima(p.extrema.minima, max_distance_m)
+    feet = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg))
     tol = math.radians(angle_tolerance_deg)
-    pair = opposite_pair(minima, tol, pico.memory.corridor_width_m, width_tolerance)
+    pair = opposite_pair(feet, tol, pico.memory.corridor_width_m, width_tolerance)
     if pair is not None:
         pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
         return
@@ -90,7 +93,7 @@ def choose_direction(pico: Pico, strategy: str = "right_first") -> None:
     openings (or backtracks), and the choice is reported at once (``turned``) — its node is
     rewritten in the new frame. Without one: the strategy picks among the openings. A dead end
     (only "back" open) is ``turn_back``. Strategies: right_first, left_first, straight_first,
-    balanced, random (the run's seeded Generator).
+    first_exit, balanced, random (the run's seeded Generator).
     """
     options = _choosable(pico)
     code = pico.situation.code

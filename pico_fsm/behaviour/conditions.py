@@ -9,7 +9,13 @@ from __future__ import annotations
 import math
 
 from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turned_rad
-from pico_fsm.behaviour.geometry import near_minima, opposite_pair, wrap_angle
+from pico_fsm.behaviour.geometry import (
+    FOOT_TOLERANCE,
+    near_minima,
+    opposite_pair,
+    wall_feet,
+    wrap_angle,
+)
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import condition
 
@@ -17,11 +23,17 @@ PROGRESS_YAW = "progress_yaw"  # memory.extra: odometry yaw at the last progress
 
 
 def _between(
-    pico: Pico, angle_tolerance_deg: float, max_distance_m: float, width_tolerance: float
+    pico: Pico,
+    angle_tolerance_deg: float,
+    max_distance_m: float,
+    width_tolerance: float,
+    foot_span_deg: float,
 ) -> bool:
     if pico.percept is None:
         return False
-    minima = near_minima(pico.percept.extrema.minima, max_distance_m)
+    p = pico.percept
+    minima = near_minima(p.extrema.minima, max_distance_m)
+    minima = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg), FOOT_TOLERANCE)
     tol = math.radians(angle_tolerance_deg)
     width = pico.memory.corridor_width_m
     return opposite_pair(minima, tol, width, width_tolerance) is not None
@@ -33,13 +45,16 @@ def between_walls(
     angle_tolerance_deg: float = 15.0,
     max_distance_m: float = 1.0,
     width_tolerance: float = 0.25,
+    foot_span_deg: float = 10.0,
 ) -> bool:
-    """Two minima within max_distance, one left one right, 180° ± tolerance apart.
+    """Two wall minima within max_distance, one left one right, 180° ± tolerance apart.
 
-    Once a corridor width is remembered, the pair must span it within ``width_tolerance`` (a
-    fraction; 0 disables): an opening's corner also passes ±90°, but farther than the wall.
+    Only feet of straight walls count (the range ``foot_span_deg`` either side is about
+    d/cos(span); 0 accepts any minimum): the corner of an opening also passes ±90°. Once a
+    corridor width is remembered, the pair must span it within ``width_tolerance`` (a fraction;
+    0 disables).
     """
-    return _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance)
+    return _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg)
 
 
 @condition("entering_crossing")
@@ -48,11 +63,12 @@ def entering_crossing(
     angle_tolerance_deg: float = 15.0,
     max_distance_m: float = 1.0,
     width_tolerance: float = 0.25,
+    foot_span_deg: float = 10.0,
 ) -> bool:
-    """No left/right minimum pair 180° ± tolerance apart any more: PICO enters a crossing."""
+    """No wall pair 180° ± tolerance apart any more (see between_walls): entering a crossing."""
     if pico.percept is None:
         return False
-    return not _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance)
+    return not _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg)
 
 
 @condition("wall_too_close")

@@ -27,6 +27,7 @@ from pico_fsm.behaviour.geometry import (
     one_wall_state,
     opposite_pair,
     pair_state,
+    wall_feet,
     wrap_angle,
 )
 from pico_fsm.behaviour.model import Pico
@@ -45,6 +46,14 @@ def _minima(pico: Pico, max_distance_m: float) -> tuple[Extremum, ...]:
     if pico.percept is None:
         return ()
     return near_minima(pico.percept.extrema.minima, max_distance_m)
+
+
+def _feet(pico: Pico, minima: tuple[Extremum, ...], foot_span_deg: float) -> tuple[Extremum, ...]:
+    """The minima that are feet of straight walls (not an opening's corner)."""
+    if pico.percept is None:
+        return ()
+    p = pico.percept
+    return wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg))
 
 
 def steer(
@@ -98,6 +107,7 @@ def follow_corridor(
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
     width_tolerance: float = 0.25,
+    foot_span_deg: float = 10.0,
 ) -> Twist:
     """Normal Driving: centre between the two walls ~180° apart (the seed's exponential decay).
 
@@ -105,7 +115,7 @@ def follow_corridor(
     follows; without a wall pair PICO drives straight on, slowly. The pair is chosen as in
     ``between_walls`` (same tolerances).
     """
-    minima = _minima(pico, max_distance_m)
+    minima = _feet(pico, _minima(pico, max_distance_m), foot_span_deg)
     tol = math.radians(angle_tolerance_deg)
     pair = opposite_pair(minima, tol, pico.memory.corridor_width_m, width_tolerance)
     if pair is None:
@@ -132,11 +142,12 @@ def enter_crossing(
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
     max_wall_factor: float = 0.75,
+    foot_span_deg: float = 10.0,
 ) -> Twist:
     """Enter Crossing: drive straight into the middle of the crossing (the seed's three cases).
 
     Wall ahead (a minimum near 0°): keep it at 0°. One side wall only (near ±90°): centre on it
-    with the remembered corridor width (a side wall lies within ``max_wall_factor`` × width).
+    with the remembered corridor width (a wall foot within ``max_wall_factor`` × width).
     Otherwise: centre between the two front corner minima.
     """
     minima = _minima(pico, max_distance_m)
@@ -144,9 +155,10 @@ def enter_crossing(
     if front is not None:
         return drive(gain * front.angle, speed_mps, max_angular_rps, slow_down)
     width = pico.memory.corridor_width_m or default_width_m
-    # A side wall is a minimum near ±90° at a plausible distance for this corridor (far walls
-    # seen through an opening are not); of two, the one closer to square is the real wall.
-    walls = minima_in(minima, -math.inf, math.inf, 0.0, max_wall_factor * width)
+    # A side wall is the foot of a straight wall near ±90° at a plausible distance for this
+    # corridor (not a far wall seen through an opening, not the end of the wall just left).
+    walls = _feet(pico, minima_in(minima, -math.inf, math.inf, 0.0, max_wall_factor * width),
+                  foot_span_deg)  # fmt: skip
     window = math.radians(side_window_deg)
     left = nearest_to_angle(walls, HALF_PI, window)
     right = nearest_to_angle(walls, -HALF_PI, window)
@@ -205,6 +217,7 @@ def exit_crossing(
     corner_max_deg: float = 80.0,
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
+    foot_span_deg: float = 10.0,
 ) -> Twist:
     """Exit Crossing: drive straight out into the new path after the turn.
 
@@ -218,8 +231,9 @@ def exit_crossing(
         omega = steer(offset, heading, beta, gain, max_heading_deg)
         return drive(omega, speed_mps, max_angular_rps, slow_down)
     window = math.radians(side_window_deg)
-    left = nearest_to_angle(minima, HALF_PI, window)
-    right = nearest_to_angle(minima, -HALF_PI, window)
+    feet = _feet(pico, minima, foot_span_deg)
+    left = nearest_to_angle(feet, HALF_PI, window)
+    right = nearest_to_angle(feet, -HALF_PI, window)
     walls = [(m.angle - HALF_PI, m) for m in (left,) if m is not None]
     walls += [(m.angle + HALF_PI, m) for m in (right,) if m is not None]
     if not walls:

@@ -22,6 +22,7 @@ import numpy as np
 from pico_fsm.messages import Extremum
 
 HALF_PI = 0.5 * math.pi
+FOOT_TOLERANCE = 0.1  # a wall foot's neighbours read at most 10 % beyond d/cos(span)
 
 
 def wrap_angle(a: float) -> float:
@@ -102,6 +103,42 @@ def opposite_pair(
                 continue
             best, best_err = (left, right), err
     return best
+
+
+def is_wall_foot(
+    m: Extremum,
+    ranges: np.ndarray,
+    angles: np.ndarray,
+    span_rad: float,
+    tolerance: float = FOOT_TOLERANCE,
+) -> bool:
+    """Whether the minimum is the foot of a straight wall, not the end of one.
+
+    Beside a foot the wall goes on both ways, so the averaged range ``span`` either side is
+    about d/cos(span); beside a wall's end (the corner of an opening) one side looks into the
+    opening and reads much farther. ``span_rad`` = 0 accepts every minimum.
+    """
+    if span_rad <= 0.0:
+        return True
+    limit = m.distance / math.cos(span_rad) * (1.0 + tolerance)
+    lo, hi = float(angles[0]), float(angles[-1])
+    for a in (m.angle - span_rad, m.angle + span_rad):
+        if not lo <= a <= hi:
+            return False
+        if float(np.interp(a, angles, ranges)) > limit:
+            return False
+    return True
+
+
+def wall_feet(
+    minima: Iterable[Extremum],
+    ranges: np.ndarray,
+    angles: np.ndarray,
+    span_rad: float,
+    tolerance: float = FOOT_TOLERANCE,
+) -> tuple[Extremum, ...]:
+    """The minima that are feet of straight walls (see :func:`is_wall_foot`)."""
+    return tuple(m for m in minima if is_wall_foot(m, ranges, angles, span_rad, tolerance))
 
 
 def corridor_state(left: Extremum, right: Extremum) -> tuple[float, float, float]:

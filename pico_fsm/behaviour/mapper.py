@@ -48,7 +48,9 @@ SLOTS = ("back", "right", "ahead", "left")  # index in the node = slot, counter-
 SLOT = {name: i for i, name in enumerate(SLOTS)}
 START_CODE = (CURRENT, WALL, OPEN, WALL)  # the seed: a corridor is a node only at the start
 
-StrategyName = Literal["right_first", "left_first", "straight_first", "balanced", "random"]
+StrategyName = Literal[
+    "right_first", "left_first", "straight_first", "first_exit", "balanced", "random"
+]
 
 __all__ = [
     "STRATEGIES",

@@ -21,13 +21,15 @@ import numpy as np
 
 from pico_fsm.config import did_you_mean
 
-STRATEGIES = ("right_first", "left_first", "straight_first", "balanced", "random")
+STRATEGIES = ("right_first", "left_first", "straight_first", "first_exit", "balanced", "random")
 SIDES = ("right", "ahead", "left")  # the choosable openings, counter-clockwise
 
 _ORDERS = {
     "right_first": ("right", "ahead", "left"),  # a right-hand wall follower
     "left_first": ("left", "ahead", "right"),
     "straight_first": ("ahead", "right", "left"),
+    # The seed's corridor challenge: leave by the first side exit, whichever side it is on.
+    "first_exit": ("right", "left", "ahead"),
 }
 
 

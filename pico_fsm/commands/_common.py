@@ -11,14 +11,21 @@ from pico_fsm.paths import DEFAULT_MAZE
 
 def add_maze_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "maze", nargs="?", type=Path, default=DEFAULT_MAZE,
+        "maze",
+        nargs="?",
+        type=Path,
+        default=DEFAULT_MAZE,
         help=f"maze file (default: {DEFAULT_MAZE.relative_to(DEFAULT_MAZE.parents[1])})",
     )
 
 
 def add_set_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
         help="override one YAML value for this run, e.g. perception.smoothing.window_far_deg=7.5",
     )
 

@@ -19,8 +19,14 @@ HELP = "validate machine, maze and scenario files (default: machines/ and mazes/
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("paths", nargs="*", type=Path, default=[MACHINES_DIR, MAZES_DIR],
-                   metavar="PATH", help="files or folders to check")
+    p.add_argument(
+        "paths",
+        nargs="*",
+        type=Path,
+        default=[MACHINES_DIR, MAZES_DIR],
+        metavar="PATH",
+        help="files or folders to check",
+    )
     add_set_argument(p)
 
 
@@ -79,8 +85,12 @@ def check_file(path: Path, overrides: list[Override]) -> list[InputError]:
         from pico_fsm.scenarios import load_scenario
 
         return _errors_of(lambda: load_scenario(path))
-    return [InputError(doc.where(()), "not a machine, maze or scenario file (no 'states', "
-                       "'image', 'grid' or 'expect' key)")]
+    return [
+        InputError(
+            doc.where(()),
+            "not a machine, maze or scenario file (no 'states', 'image', 'grid' or 'expect' key)",
+        )
+    ]
 
 
 def kind_of(path: Path, doc: Doc) -> str:

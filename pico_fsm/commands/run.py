@@ -17,14 +17,31 @@ HELP = "run one episode in a maze (default: the bundled EMC-style maze)"
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_maze_argument(p)
-    p.add_argument("--seed", type=int, default=0, help="seed of the one random generator (default 0)")
-    p.add_argument("--max-time", type=float, default=None, metavar="S",
-                   help="simulated-time limit in seconds (default: run.episode.max_time_s)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of the one random generator (default 0)"
+    )
+    p.add_argument(
+        "--max-time",
+        type=float,
+        default=None,
+        metavar="S",
+        help="simulated-time limit in seconds (default: run.episode.max_time_s)",
+    )
     p.add_argument("--json", action="store_true", help="print exactly one JSON summary on stdout")
-    p.add_argument("--out", type=Path, default=None, metavar="DIR",
-                   help="where summary.json, ticks.csv and trajectory.png go (default runs/<time>/)")
-    p.add_argument("--replay", type=Path, default=None, metavar="SUMMARY.json",
-                   help="drive the stored solution (final_map of an earlier run), no exploration")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="where summary.json, ticks.csv and trajectory.png go (default runs/<time>/)",
+    )
+    p.add_argument(
+        "--replay",
+        type=Path,
+        default=None,
+        metavar="SUMMARY.json",
+        help="drive the stored solution (final_map of an earlier run), no exploration",
+    )
     add_set_argument(p)
 
 
@@ -48,8 +65,10 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(human_summary(summary, paths))
     if episode.error:
-        print(f"pico-fsm: run failed mid-way: {episode.error} (log and summary in {out})",
-              file=sys.stderr)
+        print(
+            f"pico-fsm: run failed mid-way: {episode.error} (log and summary in {out})",
+            file=sys.stderr,
+        )
     return 0 if episode.solved else 1
 
 
@@ -81,11 +100,18 @@ def write_outputs(maze: Any, episode: Any, summary: dict, out: Path) -> dict[str
     from pico_fsm.viz.trajectory import plot_trajectory
 
     out.mkdir(parents=True, exist_ok=True)
-    paths = {"summary": out / "summary.json", "log": out / "ticks.csv",
-             "trajectory": out / "trajectory.png"}
+    paths = {
+        "summary": out / "summary.json",
+        "log": out / "ticks.csv",
+        "trajectory": out / "trajectory.png",
+    }
     paths["summary"].write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     with paths["log"].open("w", newline="", encoding="utf-8") as fh:
-        names = [f.name for f in dataclasses.fields(episode.trajectory[0])] if episode.trajectory else []
+        names = (
+            [f.name for f in dataclasses.fields(episode.trajectory[0])]
+            if episode.trajectory
+            else []
+        )
         writer = csv.writer(fh)
         writer.writerow(names)
         for rec in episode.trajectory:
@@ -102,7 +128,9 @@ def human_summary(s: dict, paths: dict[str, Path]) -> str:
         f"({s['real_time_factor']:.0f}x real time), driven {s['distance_m']:.1f} m, "
         f"{len(s['collisions'])} wall contacts, closest {s['min_clearance_m']} m",
         f"  crossings: {len(s['crossings'])}"
-        + "".join(f"\n    t={c['t']:6.1f} s  {c['type']:<15} → {c['choice']}" for c in s["crossings"][:20]),
+        + "".join(
+            f"\n    t={c['t']:6.1f} s  {c['type']:<15} → {c['choice']}" for c in s["crossings"][:20]
+        ),
         f"  final map: {s['final_map']}",
         f"  picture: {paths['trajectory']}   summary: {paths['summary']}   log: {paths['log']}",
     ]

@@ -15,16 +15,37 @@ HELP = "run scenario files (default mazes/scenarios/) and print a pass/fail tabl
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("paths", nargs="*", type=Path, default=[SCENARIOS_DIR], metavar="PATH",
-                   help="scenario files or folders (default: mazes/scenarios/)")
+    p.add_argument(
+        "paths",
+        nargs="*",
+        type=Path,
+        default=[SCENARIOS_DIR],
+        metavar="PATH",
+        help="scenario files or folders (default: mazes/scenarios/)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object with the results")
-    p.add_argument("--seeds", type=int, default=None, metavar="N",
-                   help="run seeds 0..N-1 for every scenario (default: the file's seeds)")
-    p.add_argument("--coverage", action="store_true",
-                   help="report how often each declared transition fired, and those that never did")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel processes (default 1)")
-    p.add_argument("-k", dest="select", default=None, metavar="TEXT",
-                   help="only scenarios whose name contains TEXT")
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=None,
+        metavar="N",
+        help="run seeds 0..N-1 for every scenario (default: the file's seeds)",
+    )
+    p.add_argument(
+        "--coverage",
+        action="store_true",
+        help="report how often each declared transition fired, and those that never did",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=1, metavar="N", help="parallel processes (default 1)"
+    )
+    p.add_argument(
+        "-k",
+        dest="select",
+        default=None,
+        metavar="TEXT",
+        help="only scenarios whose name contains TEXT",
+    )
     add_set_argument(p)
 
 
@@ -48,8 +69,11 @@ def run(args: argparse.Namespace) -> int:
     else:
         results = [_run_one(t) for t in todo]
     passed = sum(r.passed for r in results)
-    report: dict = {"results": [r.row() for r in results], "passed": passed,
-                    "failed": len(results) - passed}
+    report: dict = {
+        "results": [r.row() for r in results],
+        "passed": passed,
+        "failed": len(results) - passed,
+    }
     if args.coverage:
         from pico_fsm.fsm.runtime import Behaviour
 

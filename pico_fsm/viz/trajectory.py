@@ -57,8 +57,13 @@ def plot_trajectory(maze: Maze, episode: Any, path: Path) -> Path:
         r = traj[_nearest(times, c["t"])] if traj else None
         if r is not None:
             ax.plot(r.x, r.y, "D", color="tab:purple", ms=5)
-            ax.annotate(f"{c['type']}→{c['choice']}", (r.x, r.y), fontsize=6, xytext=(3, 3),
-                        textcoords="offset points")
+            ax.annotate(
+                f"{c['type']}→{c['choice']}",
+                (r.x, r.y),
+                fontsize=6,
+                xytext=(3, 3),
+                textcoords="offset points",
+            )
     for c in episode.collisions:
         ax.plot(c["x"], c["y"], "x", color="red", ms=9, mew=2)
     verdict = "solved" if episode.solved else f"not solved ({episode.reason})"

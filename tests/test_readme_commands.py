@@ -1,0 +1,48 @@
+"""Every command the README shows is run here, as a newcomer would type it."""
+
+from __future__ import annotations
+
+import json
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from pico_fsm.cli import main
+from pico_fsm.paths import ROOT
+
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def _examples() -> list[str]:
+    block = README.split("Examples (each is run by the test suite):", 1)[1]
+    code = re.search(r"```sh\n(.*?)```", block, re.S)
+    assert code, "the README's examples block is missing"
+    lines = [ln.split("#", 1)[0].strip() for ln in code.group(1).splitlines()]
+    return [ln for ln in lines if ln.startswith("pico-fsm ")]
+
+
+def test_quick_start_is_the_two_make_commands() -> None:
+    quick = README.split("## Quick start", 1)[1].split("##", 1)[0]
+    assert "make run" in quick and "make test" in quick
+    makefile = (ROOT / "Makefile").read_text()
+    assert re.search(r"^run: ", makefile, re.M) and re.search(r"^test: ", makefile, re.M)
+
+
+@pytest.mark.parametrize("line", _examples())
+def test_readme_example_runs(line: str, tmp_path: Path, monkeypatch, capsys) -> None:
+    monkeypatch.chdir(tmp_path)
+    argv = [
+        str(ROOT / a) if a.startswith(("machines/", "mazes/")) else a for a in shlex.split(line)[1:]
+    ]
+    code = main(argv)
+    out = capsys.readouterr().out
+    if argv[0] == "run":
+        assert code in (0, 1)  # solved or not: both are a finished episode
+        if "--json" in argv:
+            assert json.loads(out)["seed"] == int(argv[argv.index("--seed") + 1])
+    else:
+        assert code == 0, f"{line} exited {code}"
+    if "-o" in argv:
+        assert (tmp_path / argv[argv.index("-o") + 1]).stat().st_size > 0
