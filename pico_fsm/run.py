@@ -154,7 +154,11 @@ class Session:
             load_perception_params(Path(machines_dir) / "perception.yaml", overrides)
         )
         factory = behaviour_factory or Behaviour.load
-        extra = {"replay": replay} if replay is not None else {}
+        extra: dict[str, Any] = {"laser_geometry": sim_config.laser}
+        if replay is not None:  # drive the stored solution instead of exploring
+            from pico_fsm.behaviour.mapper import ReplayPlan
+
+            extra["mapper_factory"] = lambda: ReplayPlan(replay)
         behaviour = factory(machines_dir=Path(machines_dir), overrides=overrides, rng=rng, **extra)
         return cls(maze, seed, world, pipeline, behaviour, params)
 
@@ -223,7 +227,7 @@ def run_episode(
                 last_progress = clock()
                 progress(world.time, behaviour.state, len(behaviour.crossings_log))
     except Exception as exc:  # the run must not lose its log: record and end the episode
-        log.exception("episode failed at t=%.3f s", world.time)
+        log.debug("episode failed at t=%.3f s", world.time, exc_info=True)
         ep.reason, ep.error = "error", f"{type(exc).__name__}: {exc}"
     ep.wall_time_s = clock() - start
     ep.sim_time_s = world.time

@@ -134,3 +134,20 @@ def test_check_finds_a_typo_in_a_machine_file(tmp_path, capsys) -> None:
     assert main(["check", str(machines)]) == 2
     err = capsys.readouterr().err
     assert "drive_safe.yaml:" in err and "did you mean 'follow_corridor'" in err
+
+
+def test_replay_drives_the_stored_solution_without_exploring(tmp_path, capsys) -> None:
+    code, explored = _run_json(capsys, str(CORRIDOR), "--out", str(tmp_path / "explore"))
+    assert code == 0 and any(c["type"] == "dead_end" for c in explored["crossings"])
+    code, replayed = _run_json(capsys, str(CORRIDOR), "--out", str(tmp_path / "replay"),
+                               "--replay", str(tmp_path / "explore" / "summary.json"))
+    assert code == 0 and replayed["solved"]
+    assert [c["choice"] for c in replayed["crossings"]] == ["left"]
+    assert replayed["distance_m"] < 0.85 * explored["distance_m"]
+
+
+def test_replay_of_a_summary_without_a_solution_is_bad_input(tmp_path, capsys) -> None:
+    bad = tmp_path / "summary.json"
+    bad.write_text(json.dumps({"final_map": [[3, 0, 0, 0], [3, 0, 0, 0]]}))
+    assert main(["run", str(CORRIDOR), "--replay", str(bad)]) == 2
+    assert "cannot replay" in capsys.readouterr().err

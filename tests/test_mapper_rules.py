@@ -113,7 +113,7 @@ def test_unlucky_start_4way_ends_as_4241_then_takes_the_last_option() -> None:
     assert m.choose() == "left"  # the start's straight ahead, "could have saved us time"
     m.turned("left")
     assert m.nodes == [[3, 4, 2, 4]]
-    assert ReplayPlan(m.nodes).choose({"right", "ahead", "left"}) == "ahead"
+    assert ReplayPlan(m.nodes).choose(openings={"right", "ahead", "left"}) == "ahead"
 
 
 def test_dead_ends_propagate_back_and_nodes_are_popped_on_the_way() -> None:
@@ -307,7 +307,7 @@ def test_replay_takes_the_solution_branch_of_each_node() -> None:
 def test_replay_mismatch_is_an_error() -> None:
     plan = ReplayPlan([[3, 0, 2, 0], [3, 0, 0, 2]])
     with pytest.raises(ReplayError, match="right"):
-        plan.choose({"left", "ahead"})
+        plan.choose(openings={"left", "ahead"})
 
 
 @pytest.mark.parametrize("bad", [[3, 1, 0], [3, 1, 0, 9], [1, 2, 1, 1], [3, 1, 0, 1], [4, 2, 1, 1]])
@@ -383,7 +383,7 @@ def test_choose_twice_at_one_crossing_gives_the_same_answer() -> None:
     plan.turned("right")
     plan.arrive([3, 0, 1, 1], (2.0, 2.0))
     with pytest.raises(ReplayError, match="left"):
-        plan.choose({"right", "back"})
+        plan.choose(openings={"right", "back"})
     assert plan.choose() == "left"  # the arrival's own openings allow it
     with pytest.raises(ReplayError, match="dead end"):
         plan.dead_end()

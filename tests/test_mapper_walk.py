@@ -105,7 +105,7 @@ def walk(
             at, heading = nxt, (entered + 2) % 4
         result.crossings.append(at)
         if plan is not None:
-            direction = plan.choose(maze.openings(at, heading))
+            direction = plan.choose(openings=maze.openings(at, heading))
         else:
             assert mapper is not None
             mapper.arrive(maze.code(at, heading), odometry(maze.pos[at]), yaw_of(heading))

@@ -446,8 +446,10 @@ class ReplayPlan:
         self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
         self._current = None
 
-    def choose(self, openings: Iterable[str] | None = None, strategy: str | None = None) -> str:
-        """The next direction; ``openings`` (if given) must contain it, else ReplayError."""
+    def choose(self, strategy: str | None = None, openings: Iterable[str] | None = None) -> str:
+        """The next direction; ``openings`` (if given) must contain it, else ReplayError.
+
+        Same call as :meth:`Mapper.choose` (the strategy is ignored: the plan decides)."""
         if self._current is not None:
             return self._current.direction
         if self.done:

@@ -88,6 +88,12 @@ def _load_replay(path: Path) -> list[list[int]]:
         isinstance(n, list) and len(n) == 4 and all(isinstance(v, int) for v in n) for n in nodes
     ):
         raise InputError(Location(str(path)), "has no 'final_map' list of 4-int nodes to replay")
+    from pico_fsm.behaviour.mapper import ReplayPlan
+
+    try:
+        ReplayPlan(nodes)
+    except ValueError as exc:
+        raise InputError(Location(str(path)), f"cannot replay its final_map: {exc}") from None
     return nodes
 
 
