@@ -193,7 +193,7 @@ def test_exit_crossing_equalises_the_minima_near_45_degrees() -> None:
 
 @pytest.mark.parametrize(
     ("angle", "v_sign", "w_sign"),
-    [(0.0, -1, 0), (45.0, -1, -1), (-45.0, -1, 1), (90.0, 0, -1), (135.0, 1, -1), (-120.0, 1, 1)],
+    [(0.0, -1, -1), (45.0, -1, -1), (-45.0, -1, 1), (90.0, 0, -1), (135.0, 1, 1), (-120.0, 1, 0)],
 )
 def test_safety_escape_moves_away_from_the_closest_wall(
     angle: float, v_sign: int, w_sign: int

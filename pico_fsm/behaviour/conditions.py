@@ -12,6 +12,7 @@ from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turned_rad
 from pico_fsm.behaviour.geometry import (
     FOOT_TOLERANCE,
     near_minima,
+    nearest_obstacle,
     opposite_pair,
     wall_feet,
     wrap_angle,
@@ -71,20 +72,24 @@ def entering_crossing(
     return not _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg)
 
 
-@condition("wall_too_close")
-def wall_too_close(pico: Pico, safety_distance_m: float = 0.25) -> bool:
-    """Some minimum is closer than the safety distance (go to Safety Driving)."""
+def _nearest_m(pico: Pico, view_deg: float) -> float:
     if pico.percept is None:
-        return False
-    return any(m.distance < safety_distance_m for m in pico.percept.extrema.minima)
+        return math.inf
+    p = pico.percept
+    near = nearest_obstacle(p.extrema.minima, p.ranges, p.angles, math.radians(view_deg))
+    return near[1] if near is not None else math.inf
+
+
+@condition("wall_too_close")
+def wall_too_close(pico: Pico, safety_distance_m: float = 0.25, view_deg: float = 125.0) -> bool:
+    """Something is closer than the safety distance (a minimum, or any range within ±view_deg)."""
+    return _nearest_m(pico, view_deg) < safety_distance_m
 
 
 @condition("clear_of_walls")
-def clear_of_walls(pico: Pico, release_distance_m: float = 0.3) -> bool:
-    """Every minimum is farther than the release distance (hysteresis above the safety one)."""
-    if pico.percept is None:
-        return False
-    return all(m.distance > release_distance_m for m in pico.percept.extrema.minima)
+def clear_of_walls(pico: Pico, release_distance_m: float = 0.3, view_deg: float = 125.0) -> bool:
+    """Everything is farther than the release distance (hysteresis above the safety one)."""
+    return pico.percept is not None and _nearest_m(pico, view_deg) > release_distance_m
 
 
 @condition("at_crossing_centre")

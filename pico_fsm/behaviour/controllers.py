@@ -23,6 +23,7 @@ from pico_fsm.behaviour.geometry import (
     desired_heading,
     minima_in,
     near_minima,
+    nearest_obstacle,
     nearest_to_angle,
     one_wall_state,
     opposite_pair,
@@ -248,17 +249,28 @@ def safety_escape(
     speed_mps: float = 0.05,
     angular_rps: float = 0.4,
     max_distance_m: float = 1.0,
+    escape_deg: float = 30.0,
+    view_deg: float = 125.0,
 ) -> Twist:
-    """Safety Driving: creep away from the closest minimum, turning away from it.
+    """Safety Driving: creep away from the closest obstacle, turning away from it.
 
     Linear speed −v·cos θ moves away along the heading (back off from a wall ahead, forward from
-    one behind); ω = −ω_max·sin θ turns the nose away from a wall on either side.
+    one behind); the turn brings the obstacle to 90° + escape_deg on its side, so PICO leaves a
+    side wall at escape_deg instead of spinning parallel to it.
     """
-    nearest = closest(_minima(pico, max_distance_m))
-    if nearest is None:
+    p = pico.percept
+    if p is None:
         return STOP
-    theta = nearest.angle
-    return Twist(linear_x=-speed_mps * math.cos(theta), angular_z=-angular_rps * math.sin(theta))
+    near = nearest_obstacle(
+        _minima(pico, max_distance_m), p.ranges, p.angles, math.radians(view_deg)
+    )
+    if near is None or near[1] > max_distance_m:
+        return STOP
+    theta = near[0]
+    target = math.copysign(HALF_PI + math.radians(escape_deg), theta)
+    # Turning left by dφ moves every bearing by −dφ: ω > 0 lowers θ towards the target.
+    share = _clip((theta - target) / math.radians(escape_deg), 1.0)
+    return Twist(linear_x=-speed_mps * math.cos(theta), angular_z=angular_rps * share)
 
 
 @controller("stop")

@@ -209,3 +209,19 @@ def fraction_within(
     if n == 0:
         return 0.0
     return float(np.count_nonzero(ranges[sel] <= distance_m)) / n
+
+
+def nearest_obstacle(
+    minima: Iterable[Extremum], ranges: np.ndarray, angles: np.ndarray, view_rad: float
+) -> tuple[float, float] | None:
+    """(angle, distance) of the closest thing seen: a minimum, or any averaged range within
+    ±``view_rad`` (a wall at the edge of view has no minimum yet is there)."""
+    best = closest(minima)
+    out = (best.angle, best.distance) if best is not None else None
+    sel = np.flatnonzero(np.abs(angles) <= view_rad) if len(angles) else np.zeros(0, dtype=int)
+    if sel.size:
+        values = np.where(np.isfinite(ranges[sel]), ranges[sel], np.inf)
+        i = int(np.argmin(values))
+        if np.isfinite(values[i]) and (out is None or values[i] < out[1]):
+            out = (float(angles[sel[i]]), float(values[i]))
+    return out

@@ -19,15 +19,21 @@ def add_maze_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def add_set_argument(parser: argparse.ArgumentParser) -> None:
+def add_set_argument(
+    parser: argparse.ArgumentParser, example: str = "perception.smoothing.window_far_deg=7.5"
+) -> None:
     parser.add_argument(
         "--set",
         dest="overrides",
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override one YAML value for this run, e.g. perception.smoothing.window_far_deg=7.5",
+        help=f"override one YAML value for this run (repeatable), e.g. {example}",
     )
+
+
+def add_seed_argument(parser: argparse.ArgumentParser, what: str = "the sensor noise") -> None:
+    parser.add_argument("--seed", type=int, default=0, help=f"seed of {what} (default 0)")
 
 
 def overrides_of(args: argparse.Namespace) -> list[Override]:

@@ -11,6 +11,7 @@ import argparse
 import math
 from pathlib import Path
 
+from pico_fsm.commands._common import add_seed_argument, add_set_argument
 from pico_fsm.commands.scan import check_free, parse_pose
 from pico_fsm.config import Override, parse_override
 from pico_fsm.errors import InputError, Location
@@ -50,15 +51,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="STRING",
         help="replay teleop keystrokes (W/S/A/D, space stops) from the spawn",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=V",
-        help="override perception.* or robot.*, e.g. perception.averaging.method=median",
-    )
+    add_seed_argument(parser)
+    add_set_argument(parser, "perception.averaging.method=median")
     parser.add_argument(
         "--every",
         type=int,

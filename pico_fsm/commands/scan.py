@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pico_fsm.commands._common import add_seed_argument, add_set_argument
 from pico_fsm.config import Override, parse_override
 from pico_fsm.errors import InputError, Location
 from pico_fsm.messages import Pose
@@ -28,15 +29,8 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="maze file (default: the bundled EMC 2013 maze)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=V",
-        help="override machines/robot.yaml, e.g. robot.noise.enabled=false",
-    )
+    add_seed_argument(parser)
+    add_set_argument(parser, "robot.noise.enabled=false")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

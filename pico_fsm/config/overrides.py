@@ -32,7 +32,9 @@ def parse_override(text: str) -> Override:
     key, raw = text.split("=", 1)
     parts = tuple(p for p in key.strip().split("."))
     if len(parts) < 2 or not all(parts):
-        raise InputError(where, f"key '{key}' must be FILE.path.to.value, e.g. perception.smoothing.window_min")
+        raise InputError(
+            where, f"key '{key}' must be FILE.path.to.value, e.g. perception.smoothing.window_min"
+        )
     try:
         value = yaml.safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError:
@@ -80,4 +82,6 @@ def _list_index(node: list, part: str, ov: Override) -> int:
     if part.isdigit() and int(part) < len(node):
         return int(part)
     names = [str(it.get("name")) for it in node if isinstance(it, dict) and "name" in it]
-    raise InputError(Location("--set"), f"'{ov.text}': no element '{part}'{did_you_mean(part, names)}")
+    raise InputError(
+        Location("--set"), f"'{ov.text}': no element '{part}'{did_you_mean(part, names)}"
+    )

@@ -113,15 +113,19 @@ def load_yaml_text(text: str, file: str) -> Doc:
     return Doc(file, data, marks)
 
 
-def load_yaml(path: str | Path) -> Doc:
-    """Read and parse a YAML file. Missing or unreadable files are :class:`InputError`."""
+def read_text(path: str | Path, what: str = "a text file") -> str:
+    """The text of ``path``; missing or unreadable files are :class:`InputError`."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        return p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(Location(str(path)), "no such file") from None
     except IsADirectoryError:
-        raise InputError(Location(str(path)), "is a directory, expected a YAML file") from None
+        raise InputError(Location(str(path)), f"is a directory, expected {what}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(Location(str(path)), f"cannot read: {exc}") from None
-    return load_yaml_text(text, str(path))
+
+
+def load_yaml(path: str | Path) -> Doc:
+    """Read and parse a YAML file. Missing or unreadable files are :class:`InputError`."""
+    return load_yaml_text(read_text(path, "a YAML file"), str(path))

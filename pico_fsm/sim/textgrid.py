@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from pico_fsm.config import Doc, build, load_yaml
+from pico_fsm.config.yamldoc import read_text
 from pico_fsm.errors import InputError, Location
 from pico_fsm.messages import Pose
 from pico_fsm.sim.mapfile import parse_exits
@@ -339,12 +340,7 @@ def load_grid(path: str | Path) -> Maze:
 def load_grid_text_file(path: str | Path) -> Maze:
     """Load a bare ``.txt`` drawing with the :class:`GridFile` default cell and wall sizes."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(Location(str(p)), "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(Location(str(p)), f"cannot read: {exc}") from None
+    text = read_text(p, "a text grid")
     defaults = GridFile(grid="")
     return maze_from_grid(
         text, defaults.cell_size_m, defaults.wall_thickness_m, name=p.stem, source=str(p)
