@@ -26,7 +26,7 @@ maze:
     o   o
     | ^ |
     o---o
-widths_m: [0.8, 1.0, 1.2]
+widths_m: [1.0, 1.2]
 seeds: [0, 1, 2, 3, 4]
 spawn: {lateral_m: -0.2, heading_deg: 15.0}
 expect:

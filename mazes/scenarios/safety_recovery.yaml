@@ -20,7 +20,7 @@ maze:
     o---o
 widths_m: [0.8, 1.0, 1.2]
 seeds: [0, 1, 2, 3, 4]
-spawn: {wall_distance_m: 0.20}   # drive_safe ToSafety safety_distance_m (0.25) − 0.05
+spawn: {wall_distance_m: 0.25}   # drive_safe ToSafety safety_distance_m (0.30) − 0.05
 expect:
   states: [DriveSafe_Safety, DriveSafe_Normal]
   exit_cell: [0, 0]

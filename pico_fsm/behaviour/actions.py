@@ -48,8 +48,8 @@ def remember_width(
         return
     lo, hi = HALF_PI - tol, HALF_PI + math.radians(side_window_deg)
     sides = [minima_in(minima, lo, hi), minima_in(minima, -hi, -lo)]
-    ends = [min(side, key=lambda m: abs(abs(m.angle) - HALF_PI), default=None) for side in sides]
-    if ends[0] is not None and ends[1] is not None:
+    ends = [min(side, key=lambda m: abs(abs(m.angle) - HALF_PI)) for side in sides if side]
+    if len(ends) == 2:
         pico.memory.corridor_width_m = sum(abs(m.distance * math.sin(m.angle)) for m in ends)
 
 
