@@ -3,7 +3,7 @@
 #
 # Retune one value for a run with --set, e.g.
 #   --set drive_safe.states.Normal.params.beta=3
-#   --set drive_safe.transitions.ToSafety.conditions.wall_too_close.params.safety_distance_m=0.3
+#   --set drive_safe.transitions.ToSafety.conditions.wall_too_close.params.safety_distance_m=0.32
 # (list elements are addressed by their `name`). The Python defaults of the registered
 # callables equal the values below; this file is the source of truth.
 #
@@ -81,7 +81,7 @@ transitions:
     dest: Safety
     conditions:
       - name: wall_too_close
-        params: {safety_distance_m: 0.25}
+        params: {safety_distance_m: 0.30}  # laser to wall: 10 cm of body clearance
 
   - name: CrossingAhead
     source: Normal
@@ -106,16 +106,16 @@ transitions:
     dest: Normal
     conditions:
       - {name: came_from, params: {state: Normal}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35}}
   - name: SafeToEnter
     source: Safety
     dest: EnterCrossing
     conditions:
       - {name: came_from, params: {state: EnterCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35}}
   - name: SafeToExit
     source: Safety
     dest: ExitCrossing
     conditions:
       - {name: came_from, params: {state: ExitCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.3}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35}}

@@ -25,7 +25,9 @@ def _command_names() -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pico-fsm", description="A simulated PICO robot solving mazes with behaviour declared in YAML.")
+    parser = argparse.ArgumentParser(
+        prog="pico-fsm", description="A simulated PICO robot solving mazes, behaviour in YAML."
+    )
     parser.add_argument("-v", "--verbose", action="count", default=0, help="-v info, -vv debug")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in _command_names():
@@ -34,8 +36,6 @@ def build_parser() -> argparse.ArgumentParser:
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser
-
-
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,7 +1,7 @@
 """The messages between stages: the seed's ROS topics, typed, small and frozen.
 
-    sim.laser ──LaserScan──▶ perception ──Extrema──▶ behaviour.crossings ──Situation──▶ FSM
-    FSM (active controller) ──Twist──▶ sim.world
+sim.laser ──LaserScan──▶ perception ──Extrema──▶ behaviour.crossings ──Situation──▶ FSM
+FSM (active controller) ──Twist──▶ sim.world
 """
 
 from __future__ import annotations

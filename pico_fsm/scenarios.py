@@ -338,7 +338,8 @@ def _judge_centring(cfg: Centring, maze: Maze, episode: Any) -> list[str]:
         out.append(f"run ended before the settling time {cfg.settle_s} s")
     elif max(late) > cfg.tolerance_m:
         out.append(
-            f"offset {max(late) * 100:.1f} cm after {cfg.settle_s} s (> {cfg.tolerance_m * 100:.0f} cm)"
+            f"offset {max(late) * 100:.1f} cm after {cfg.settle_s} s "
+            f"(> {cfg.tolerance_m * 100:.0f} cm)"
         )
     return out
 

@@ -47,7 +47,7 @@ def test_corridor_challenge_run_exits_by_the_first_exit_and_writes_its_files(
     code, summary = _run_json(
         capsys, str(CORRIDOR), "--seed", "0", "--out", str(tmp_path), "--set", FIRST_EXIT
     )
-    assert SUMMARY_KEYS <= set(summary)
+    assert set(summary) >= SUMMARY_KEYS
     assert code == 0 and summary["solved"] and summary["reason"] == "exit"
     assert summary["collisions"] == []
     assert summary["crossings"] and summary["crossings"][0]["choice"] == "left"
@@ -139,8 +139,14 @@ def test_check_finds_a_typo_in_a_machine_file(tmp_path, capsys) -> None:
 def test_replay_drives_the_stored_solution_without_exploring(tmp_path, capsys) -> None:
     code, explored = _run_json(capsys, str(CORRIDOR), "--out", str(tmp_path / "explore"))
     assert code == 0 and any(c["type"] == "dead_end" for c in explored["crossings"])
-    code, replayed = _run_json(capsys, str(CORRIDOR), "--out", str(tmp_path / "replay"),
-                               "--replay", str(tmp_path / "explore" / "summary.json"))
+    code, replayed = _run_json(
+        capsys,
+        str(CORRIDOR),
+        "--out",
+        str(tmp_path / "replay"),
+        "--replay",
+        str(tmp_path / "explore" / "summary.json"),
+    )
     assert code == 0 and replayed["solved"]
     assert [c["choice"] for c in replayed["crossings"]] == ["left"]
     assert replayed["distance_m"] < 0.85 * explored["distance_m"]

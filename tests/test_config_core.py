@@ -54,7 +54,9 @@ def test_wrong_type_bounds_and_literal_are_located() -> None:
 
 def test_malformed_yaml_and_boolean_keys_are_one_line_errors() -> None:
     assert _error("smoothing: [1,\n").startswith("p.yaml:")
-    assert _error('on: 1\n') == """p.yaml:1:1: key 'on' reads as a boolean in YAML; quote it: '"on"'"""
+    assert _error("on: 1\n") == (
+        """p.yaml:1:1: key 'on' reads as a boolean in YAML; quote it: '"on"'"""
+    )
     assert _error("a: 1\na: 2\n") == "p.yaml:2:1: duplicate key 'a'"
 
 

@@ -173,12 +173,12 @@ def test_wall_too_close_from_each_drive_safe_state_goes_to_safety_and_back(
     b.step(s.corridor(left=0.2, right=0.8))
     assert b.state == "DriveSafe_Safety"
     assert b.pico.command.angular_z < 0.0  # turns its nose away from the wall on the left
-    b.step(s.corridor(left=0.28, right=0.72))
+    b.step(s.corridor(left=0.32, right=0.68))
     assert b.state == "DriveSafe_Safety"  # hysteresis: not yet beyond the release distance
     close = (
         s.t_turned_right(-88.0)
         if state == "ExitCrossing"
-        else (s.t_ahead(0.9) if state == "EnterCrossing" else s.corridor(0.35, 0.65))
+        else (s.t_ahead(0.9) if state == "EnterCrossing" else s.corridor(0.38, 0.62))
     )
     b.step(close)
     assert b.state == f"DriveSafe_{state}"  # back to the state Safety interrupted
@@ -235,9 +235,9 @@ def test_no_progress_is_stuck_and_the_time_limit_times_out(behaviour: Behaviour)
 
 def test_retune_with_set_moves_the_transition_to_another_observation() -> None:
     key = "drive_safe.transitions.ToSafety.conditions.wall_too_close.params.safety_distance_m"
-    default, tuned = Behaviour.load(), Behaviour.load(overrides=[parse_override(f"{key}=0.35")])
+    default, tuned = Behaviour.load(), Behaviour.load(overrides=[parse_override(f"{key}=0.36")])
     s = Scenes()
-    near = s.corridor(left=0.3, right=0.7)
+    near = s.corridor(left=0.32, right=0.7)
     default.step(near)
     tuned.step(near)
     assert default.state == "DriveSafe_Normal"

@@ -1,1 +1,1 @@
-"""The behaviour named in the YAML: crossing patterns, Drive Safe controllers, Decision Making, the Mapper."""
+"""The behaviour the YAML names: crossing patterns, Drive Safe controllers, the Mapper."""

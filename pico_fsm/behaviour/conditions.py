@@ -81,13 +81,13 @@ def _nearest_m(pico: Pico, view_deg: float) -> float:
 
 
 @condition("wall_too_close")
-def wall_too_close(pico: Pico, safety_distance_m: float = 0.25, view_deg: float = 125.0) -> bool:
+def wall_too_close(pico: Pico, safety_distance_m: float = 0.30, view_deg: float = 125.0) -> bool:
     """Something is closer than the safety distance (a minimum, or any range within ±view_deg)."""
     return _nearest_m(pico, view_deg) < safety_distance_m
 
 
 @condition("clear_of_walls")
-def clear_of_walls(pico: Pico, release_distance_m: float = 0.3, view_deg: float = 125.0) -> bool:
+def clear_of_walls(pico: Pico, release_distance_m: float = 0.35, view_deg: float = 125.0) -> bool:
     """Everything is farther than the release distance (hysteresis above the safety one)."""
     return pico.percept is not None and _nearest_m(pico, view_deg) > release_distance_m
 

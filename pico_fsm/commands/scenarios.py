@@ -10,6 +10,7 @@ from pathlib import Path
 
 from pico_fsm.commands._common import add_set_argument, overrides_of
 from pico_fsm.paths import SCENARIOS_DIR
+from pico_fsm.scenarios import CaseResult
 
 HELP = "run scenario files (default mazes/scenarios/) and print a pass/fail table"
 
@@ -49,7 +50,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_set_argument(p)
 
 
-def _run_one(args: tuple) -> object:
+def _run_one(args: tuple) -> CaseResult:
     from pico_fsm.scenarios import run_case
 
     case, extra = args
@@ -98,7 +99,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _table(results: list) -> str:
-    head = f"{'scenario':<34} {'seed':>4}  {'result':<6} {'detected':<15} {'time':>6} {'clear':>6}  states"
+    head = (
+        f"{'scenario':<34} {'seed':>4}  {'result':<6} {'detected':<15} {'time':>6} "
+        f"{'clear':>6}  states"
+    )
     rows = [head, "-" * len(head)]
     for r in results:
         states = " > ".join(s for s in r.states)

@@ -1,4 +1,4 @@
-"""Reading YAML with line/column marks, validating it into frozen dataclasses, ``--set`` overrides."""
+"""YAML with line/column marks, validated into frozen dataclasses; ``--set`` overrides."""
 
 from pico_fsm.config.overrides import Override, apply_overrides, parse_override
 from pico_fsm.config.schema import build, did_you_mean

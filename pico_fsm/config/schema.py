@@ -71,7 +71,10 @@ def _convert(tp: Any, value: Any, doc: Doc, path: PathKey) -> Any:
             return tuple(_convert(args[0], v, doc, (*path, i)) for i, v in enumerate(value))
         if len(value) != len(args):
             raise doc.error(path, f"expected a list of {len(args)} values, got {len(value)}")
-        return tuple(_convert(a, v, doc, (*path, i)) for i, (a, v) in enumerate(zip(args, value)))
+        return tuple(
+            _convert(a, v, doc, (*path, i))
+            for i, (a, v) in enumerate(zip(args, value, strict=True))
+        )
     if origin is list:
         if not isinstance(value, list):
             raise doc.error(path, f"expected a list, got {value!r}")

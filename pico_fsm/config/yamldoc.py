@@ -66,7 +66,8 @@ def _to_python(node: yaml.Node, path: PathKey, marks: dict, file: str) -> Any:
             if isinstance(key, bool) and key_node.tag == "tag:yaml.org,2002:bool":
                 raise InputError(
                     Location(file, key_node.start_mark.line + 1, key_node.start_mark.column + 1),
-                    f"key '{key_node.value}' reads as a boolean in YAML; quote it: '\"{key_node.value}\"'",
+                    f"key '{key_node.value}' reads as a boolean in YAML; "
+                    f"quote it: '\"{key_node.value}\"'",
                 )
             if key in out:
                 raise InputError(
