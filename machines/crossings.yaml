@@ -29,12 +29,15 @@ defaults:
   minimum_distance: [0.0, 1.2] # × width: the minima a rule considers unless it says otherwise
 
 patterns:
-  # The exit: nothing near ahead or beside PICO (finished). First, so a maze's mouth wins.
+  # The exit: nothing near in a wide cone ahead (finished). First, so a maze's mouth wins.
+  # ±55° clears the ends of the gap in the outer wall once PICO is within 0.35 w of its outer
+  # face, i.e. in the mouth itself; inside the maze a side wall at w/2 is seen at 55° within
+  # 0.61 w and a crossing's far corners at ±45° within 0.71 w, so neither looks like this.
   - name: open_space
     openings: [ahead, back]
     crossing: false
     match:
-      - {free: [-125, 125], beyond: 2.0, fraction: 0.98}
+      - {free: [-55, 55], beyond: 2.0, fraction: 0.98}
 
   - name: corridor
     code: [3, 0, 1, 0]

@@ -24,8 +24,13 @@ states:
     controller: stop
     on_enter:
       - record_crossing
+      - mark_crossing  # where it is, for Exit Crossing's away_from_crossing
       - name: choose_direction
-        params: {strategy: right_first}  # right_first, left_first, straight_first, first_exit, balanced, random
+        params:
+          strategy: right_first  # right_first, left_first, straight_first, first_exit, balanced, random
+          # A crossing whose odometry position lies this near one on the Mapper's path is that
+          # crossing again (a loop): more than the odometry drift around a loop, less than a cell.
+          loop_tolerance_m: 0.5
 
   - name: Turning
     description: Drive message 0 — turn on the spot towards the chosen opening.
@@ -45,12 +50,17 @@ states:
       angular_speed_rps: 0.8
       min_angular_rps: 0.25
       slow_within_deg: 25.0
-    on_enter: [record_crossing, turn_back, start_turn]
+    on_enter: [record_crossing, mark_crossing, turn_back, start_turn]
 
   - name: Exit
-    description: Open space — out of the maze.
-    drive: 0
+    description: Open space — finished; drive straight on out of the maze's mouth.
+    drive: 1
     outcome: exit
+    controller: drive_out
+    params:
+      speed_mps: 0.2
+      stop_distance_m: 0.3      # anything this near ahead: stop (the belief was wrong)
+      view_deg: 30.0
   - name: Stuck
     description: No odometry progress for too long.
     drive: 0

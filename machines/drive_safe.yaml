@@ -100,6 +100,15 @@ transitions:
       - name: between_walls
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
 
+  # The new path has no wall pair (a wall on one side only: the next crossing follows at once):
+  # once clear of the crossing just left, Enter Crossing looks for the next one's centre.
+  - name: NextCrossing
+    source: ExitCrossing
+    dest: EnterCrossing
+    conditions:
+      - name: away_from_crossing
+        params: {widths: 0.75}  # × the remembered corridor width from the last crossing centre
+
   # Safety returns to the state it interrupted, once every minimum is beyond the release distance.
   - name: SafeToNormal
     source: Safety

@@ -38,8 +38,24 @@ class EpisodeParams:
 
 
 @dataclass(frozen=True)
+class VizParams:
+    """Pictures of a run (``run.gif``, ``perception.gif``) and the live view."""
+
+    gif_every_ticks: int = field(default=8, metadata={"min": 1})  # a run.gif frame per n ticks
+    gif_fps: float = field(default=10.0, metadata={"min": 1.0, "max": 100.0})  # playback
+    gif_dpi: int = field(default=50, metadata={"min": 20, "max": 300})
+    gif_size_in: float = field(default=6.0, metadata={"min": 2.0, "max": 20.0})  # figure, inch
+    perception_gif_every_ticks: int = field(default=40, metadata={"min": 1})
+    perception_gif_fps: float = field(default=10.0, metadata={"min": 1.0, "max": 100.0})
+    perception_gif_dpi: int = field(default=60, metadata={"min": 20, "max": 300})
+    perception_gif_y_max_m: float = field(default=4.0, metadata={"min": 0.2})  # range axis top
+    view_every_ticks: int = field(default=4, metadata={"min": 1})  # live view redraw period
+
+
+@dataclass(frozen=True)
 class RunParams:
     episode: EpisodeParams = EpisodeParams()
+    viz: VizParams = VizParams()
 
 
 def load_run_params(machines_dir: Path = MACHINES_DIR, overrides: list[Override] = ()) -> RunParams:  # type: ignore[assignment]
@@ -138,6 +154,8 @@ class Session:
     pipeline: Any
     behaviour: Any
     params: RunParams
+    last_perception: Any = None  # this tick's PerceptionResult (raw, smoothed, averaged)
+    last_scan: Any = None  # this tick's raw LaserScan (read by the MCAP recorder)
 
     @classmethod
     def build(
@@ -198,8 +216,10 @@ def run_episode(
         while True:
             t0 = clock()
             scan = world.scan()
+            session.last_scan = scan
             t1 = clock()
             perceived = pipeline.process(scan)
+            session.last_perception = perceived
             percept = Percept(
                 t=world.time,
                 extrema=perceived.extrema,

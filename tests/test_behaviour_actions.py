@@ -114,3 +114,10 @@ def test_turn_back_without_a_mapper() -> None:
     pico = Pico(situation=DEAD_END)
     a.turn_back(pico)
     assert pico.memory.turn_choice == "back"
+
+
+def test_choose_direction_gives_the_mapper_the_yaml_loop_tolerance() -> None:
+    mapper = Mapper("right_first")
+    pico = Pico(situation=T_CROSSING, mapper=mapper, percept=percept_at(corridor_walls(1.0), 0.0))
+    a.choose_direction(pico, loop_tolerance_m=0.8)
+    assert mapper.loop_tolerance_m == 0.8

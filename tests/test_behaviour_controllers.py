@@ -208,3 +208,25 @@ def test_safety_escape_moves_away_from_the_closest_wall(
 def test_stop_is_a_zero_twist() -> None:
     assert stop(Pico()) == STOP
     assert safety_escape(pico_with_minima()) == STOP
+
+
+# --- Exit: drive out of the mouth -------------------------------------------------------------
+
+
+def test_drive_out_drives_straight_into_open_space() -> None:
+    from pico_fsm.behaviour.controllers import drive_out
+
+    twist = drive_out(pico_with_minima(), speed_mps=0.25)  # every range reads 5 m
+    assert twist.linear_x == pytest.approx(0.25)
+    assert twist.angular_z == 0.0
+
+
+def test_drive_out_stops_before_something_ahead() -> None:
+    from pico_fsm.behaviour.controllers import drive_out
+
+    pico = pico_with_minima()
+    ranges = pico.percept.ranges.copy()
+    ranges[540] = 0.25  # one beam straight ahead sees a wall 25 cm away
+    pico.percept = Percept(0.0, pico.percept.extrema, ranges, pico.percept.angles, Pose(0, 0, 0))
+    assert drive_out(pico, stop_distance_m=0.3) == STOP
+    assert drive_out(pico, stop_distance_m=0.2).linear_x > 0.0  # nearer than that: fine

@@ -120,6 +120,13 @@ def test_bundled_machines_are_valid_and_drive_safe_is_included() -> None:
     assert set(b.transition_counts) == set(b.declared_transitions())
 
 
+def fired(counts: dict[str, int], file: str, edge: str) -> int:
+    """The count of a transition by file and edge (its id also holds the YAML line)."""
+    keys = [k for k in counts if k.startswith(f"{file}:") and k.endswith(f" {edge}")]
+    assert len(keys) == 1, (file, edge, sorted(counts))
+    return counts[keys[0]]
+
+
 def test_corridor_t_crossing_turn_right_exit_corridor(behaviour: Behaviour) -> None:
     s = Scenes()
     b = behaviour
@@ -154,9 +161,9 @@ def test_corridor_t_crossing_turn_right_exit_corridor(behaviour: Behaviour) -> N
     ]
     assert b.pico.mapper is not None and len(b.crossings_log) == 1
     counts = b.transition_counts
-    assert counts["decision_making.yaml:92 DriveSafe_EnterCrossing→AtCrossing"] == 1
-    assert counts["decision_making.yaml:107 Turning→DriveSafe_ExitCrossing"] == 1
-    assert counts["drive_safe.yaml:96 ExitCrossing→Normal"] == 1
+    assert fired(counts, "decision_making.yaml", "DriveSafe_EnterCrossing→AtCrossing") == 1
+    assert fired(counts, "decision_making.yaml", "Turning→DriveSafe_ExitCrossing") == 1
+    assert fired(counts, "drive_safe.yaml", "ExitCrossing→Normal") == 1
 
 
 @pytest.mark.parametrize("state", ["Normal", "EnterCrossing", "ExitCrossing"])
@@ -212,8 +219,12 @@ def test_dead_end_turns_back(behaviour: Behaviour) -> None:
 def test_open_space_is_the_exit(behaviour: Behaviour) -> None:
     s, b = Scenes(), behaviour
     run(b, [s.corridor(), s.open_space()])
-    assert b.finished == "exit" and b.state == "Exit" and b.drive == 0
-    assert b.step(s.open_space()).linear_x == 0.0
+    assert b.finished == "exit" and b.state == "Exit" and b.drive == 1
+    # Finished by PICO's own belief, it drives on straight out of the mouth (the simulator's
+    # exit disc lies beyond the gap) ...
+    twist = b.step(s.open_space())
+    assert twist.linear_x > 0.0 and twist.angular_z == 0.0
+    assert b.state == "Exit"  # ... and no transition fires any more
 
 
 def test_no_progress_is_stuck_and_the_time_limit_times_out(behaviour: Behaviour) -> None:

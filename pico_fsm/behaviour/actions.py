@@ -86,14 +86,17 @@ def _odometry(pico: Pico) -> tuple[tuple[float, float], float]:
 
 
 @action("choose_direction")
-def choose_direction(pico: Pico, strategy: str = "right_first") -> None:
+def choose_direction(
+    pico: Pico, strategy: str = "right_first", loop_tolerance_m: float = 0.5
+) -> None:
     """Choose the way out of this crossing (memory.turn_choice) by the Mapper, or by the strategy.
 
     With a Mapper: the crossing is reported (``arrive``), the Mapper chooses among the unexplored
     openings (or backtracks), and the choice is reported at once (``turned``) — its node is
     rewritten in the new frame. Without one: the strategy picks among the openings. A dead end
     (only "back" open) is ``turn_back``. Strategies: right_first, left_first, straight_first,
-    first_exit, balanced, random (the run's seeded Generator).
+    first_exit, balanced, random (the run's seeded Generator). ``loop_tolerance_m``: a crossing
+    this near (odometry) one on the Mapper's path is that crossing again (a loop closes).
     """
     options = _choosable(pico)
     code = pico.situation.code
@@ -102,6 +105,8 @@ def choose_direction(pico: Pico, strategy: str = "right_first") -> None:
         return
     mapper = pico.mapper
     if mapper is not None and code is not None:
+        if hasattr(mapper, "loop_tolerance_m"):  # the YAML's value, not the Mapper's default
+            mapper.loop_tolerance_m = float(loop_tolerance_m)
         xy, yaw = _odometry(pico)
         mapper.arrive(code, xy, heading_rad=yaw)
         choice = mapper.choose(strategy)
@@ -133,3 +138,12 @@ def turn_back(pico: Pico) -> None:
 def mark_state_entry(pico: Pico) -> None:
     """Store the simulated time the state was entered (the runtime also does it on every entry)."""
     pico.memory.state_entered_t = pico.t
+
+
+CROSSING_XY = "crossing_xy"  # memory.extra: odometry position of the last crossing centre
+
+
+@action("mark_crossing")
+def mark_crossing(pico: Pico) -> None:
+    """Store the odometry position of this crossing centre (``away_from_crossing`` reads it)."""
+    pico.memory.extra[CROSSING_XY] = _odometry(pico)[0]

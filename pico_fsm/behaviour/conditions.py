@@ -181,3 +181,20 @@ def stuck(
 def time_limit(pico: Pico, max_time_s: float = 600.0) -> bool:
     """The overall simulated-time limit is reached."""
     return pico.t >= max_time_s
+
+
+@condition("away_from_crossing")
+def away_from_crossing(pico: Pico, widths: float = 0.75, default_width_m: float = 1.0) -> bool:
+    """PICO has driven ``widths`` corridor widths (odometry) from the last crossing centre.
+
+    Exit Crossing ends when a wall pair appears; where the new path has no wall on one side (the
+    next crossing follows at once) it never does, so this lets Enter Crossing take over.
+    """
+    if pico.percept is None:
+        return False
+    start = pico.memory.extra.get("crossing_xy")
+    if start is None:
+        return False
+    width = pico.memory.corridor_width_m or default_width_m
+    pose = pico.percept.odometry
+    return math.dist((pose.x, pose.y), start) >= widths * width

@@ -277,3 +277,25 @@ def safety_escape(
 def stop(pico: Pico) -> Twist:
     """Stand still (zero twist)."""
     return STOP
+
+
+@controller("drive_out")
+def drive_out(
+    pico: Pico,
+    speed_mps: float = 0.2,
+    stop_distance_m: float = 0.3,
+    view_deg: float = 30.0,
+) -> Twist:
+    """Exit: open space seen, keep driving straight out of the maze's mouth.
+
+    Decision Making's own belief (open space) comes before the simulator's ground truth (the
+    exit disc beyond the gap): PICO drives on until it is out. It stops if anything lies within
+    ``stop_distance_m`` in the ±``view_deg`` ahead (the belief was wrong: better still than hit).
+    """
+    p = pico.percept
+    if p is None:
+        return STOP
+    near = nearest_obstacle((), p.ranges, p.angles, math.radians(view_deg))  # ranges ahead only
+    if near is not None and near[1] < stop_distance_m:
+        return STOP
+    return Twist(linear_x=speed_mps)

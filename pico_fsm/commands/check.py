@@ -79,6 +79,10 @@ def check_file(path: Path, overrides: list[Override]) -> list[InputError]:
         from pico_fsm.run import load_run_params
 
         return _errors_of(lambda: load_run_params(path.parent, overrides))
+    if kind == "record":
+        from pico_fsm.recording import load_record_params
+
+        return _errors_of(lambda: load_record_params(path.parent, overrides))
     if kind == "maze":
         return _errors_of(lambda: check_maze(path))
     if kind == "scenario":
@@ -98,7 +102,7 @@ def kind_of(path: Path, doc: Doc) -> str:
     stem = path.stem
     if stem == "crossings" or "states" in data:
         return "machine"
-    if stem in ("robot", "perception", "run") and path.parent.name == "machines":
+    if stem in ("robot", "perception", "run", "record") and path.parent.name == "machines":
         return stem
     if "image" in data or "grid" in data:
         return "maze"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
@@ -42,7 +43,30 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="SUMMARY.json",
         help="drive the stored solution (final_map of an earlier run), no exploration",
     )
+    p.add_argument(
+        "--record",
+        type=Path,
+        default=None,
+        metavar="FILE.mcap",
+        help="also write an MCAP recording for Foxglove (laser, pose, walls, path, states)",
+    )
     add_set_argument(p)
+    add_picture_arguments(p)
+
+
+def add_picture_arguments(p: argparse.ArgumentParser) -> None:
+    """--gif, --perception-gif, --view (settings in machines/run.yaml, section viz)."""
+    p.add_argument("--gif", action="store_true", help="also write run.gif (top-down animation)")
+    p.add_argument(
+        "--perception-gif",
+        action="store_true",
+        help="also write perception.gif (raw/smoothed/averaged ranges with the minima)",
+    )
+    p.add_argument(
+        "--view",
+        action="store_true",
+        help="live window: maze, scan, state diagram; space pause, . one tick, r reload YAML",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -55,21 +79,43 @@ def run(args: argparse.Namespace) -> int:
     session = Session.build(maze, seed=args.seed, overrides=overrides, replay=replay)
     out = args.out or Path("runs") / time.strftime("%Y%m%d-%H%M%S")
     progress = None if args.json or not sys.stderr.isatty() else _progress_line
-    episode = run_episode(session, max_time_s=args.max_time, progress=progress)
+    pictures = Pictures.start(args, session, out, overrides)
+    recorder = _open_recorder(args.record, session, overrides) if args.record else None
+    with recorder or contextlib.nullcontext():  # an interrupted run still leaves a valid file
+        episode = run_episode(
+            session,
+            max_time_s=args.max_time,
+            progress=progress,
+            on_tick=chain_ticks(
+                recorder.on_tick if recorder is not None else None, pictures.on_tick
+            ),
+        )
+        if recorder is not None:
+            recorder.finish(episode)
     if progress is not None:
         print(file=sys.stderr)
     summary = episode.summary()
     paths = write_outputs(session.maze, episode, summary, out)
+    picture_paths = pictures.finish(session, episode, out)
     if args.json:
         print(json.dumps(summary))
     else:
         print(human_summary(summary, paths))
+        print("  also: " + "   ".join(str(p) for p in picture_paths.values()))
+        if args.record:
+            print(f"  recording: {args.record} (open it in Foxglove)")
     if episode.error:
         print(
             f"pico-fsm: run failed mid-way: {episode.error} (log and summary in {out})",
             file=sys.stderr,
         )
     return 0 if episode.solved else 1
+
+
+def _open_recorder(path: Path, session: Any, overrides: list) -> Any:
+    from pico_fsm.recording import Recorder  # lazy: mcap is an optional extra
+
+    return Recorder.for_session(path, session, overrides)
 
 
 def _progress_line(t: float, state: str, crossings: int) -> None:
@@ -141,3 +187,65 @@ def human_summary(s: dict, paths: dict[str, Path]) -> str:
         f"  picture: {paths['trajectory']}   summary: {paths['summary']}   log: {paths['log']}",
     ]
     return "\n".join(lines)
+
+
+def chain_ticks(*hooks: Any) -> Any:
+    """One ``on_tick`` calling each given hook (None entries skipped); None when there is none."""
+    calls = [h for h in hooks if h is not None]
+    if not calls:
+        return None
+    if len(calls) == 1:
+        return calls[0]
+
+    def each(session: Any, percept: Any, twist: Any) -> None:
+        for call in calls:
+            call(session, percept, twist)
+
+    return each
+
+
+class Pictures:
+    """The optional pictures of a run (--gif, --perception-gif), the live view (--view) and the
+    states.png written after every run."""
+
+    def __init__(self, hooks: dict[str, Any]) -> None:
+        self.hooks = hooks  # name -> object with on_tick(session, percept, twist)
+
+    @classmethod
+    def start(cls, args: argparse.Namespace, session: Any, out: Path, overrides: list) -> Pictures:
+        """Raises InputError (before the episode starts) for --view without a display."""
+        hooks: dict[str, Any] = {}
+        if getattr(args, "view", False):
+            from pico_fsm.viz.live import LiveView, open_window, reload_session
+
+            hooks["view"] = LiveView(
+                session, open_window(), reload=lambda: reload_session(session, overrides=overrides)
+            )
+        if getattr(args, "gif", False):
+            from pico_fsm.viz.animation import RunGif
+
+            hooks["gif"] = RunGif.for_session(out / "run.gif", session)
+        if getattr(args, "perception_gif", False):
+            from pico_fsm.viz.run_perception import PerceptionGif
+
+            hooks["perception_gif"] = PerceptionGif.for_session(out / "perception.gif", session)
+        return cls(hooks)
+
+    @property
+    def on_tick(self) -> Any:
+        return chain_ticks(*(h.on_tick for h in self.hooks.values()))
+
+    def finish(self, session: Any, episode: Any, out: Path) -> dict[str, Path]:
+        """Close the GIFs and the window; write states.png. Returns the files written."""
+        from pico_fsm.viz.states_timeline import plot_states_timeline
+
+        view = self.hooks.pop("view", None)
+        if view is not None:
+            view.close()
+        paths = {
+            "states": plot_states_timeline(episode, out / "states.png", session.behaviour.spec)
+        }
+        for name, hook in self.hooks.items():
+            if hook.frames:
+                paths[name] = hook.close()
+        return paths

@@ -91,6 +91,9 @@ def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
     )
     built.machine = machine
     for leaf in spec.leaves():
+        ctrl = spec.controller_of(leaf.path)
+        if ctrl is not None:  # a final state may still drive (Exit: on out of the mouth)
+            built.controllers[leaf.full_name] = bind(ctrl, model)
         if leaf.final:
             continue
         for t in spec.transitions_for_leaf(leaf.path):
@@ -103,9 +106,6 @@ def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
                 before=[functools.partial(_entering, model), *(bind(a, model) for a in t.before)],
                 after=[*(bind(a, model) for a in t.after), functools.partial(_fired, built, t)],
             )
-        ctrl = spec.controller_of(leaf.path)
-        if ctrl is not None:
-            built.controllers[leaf.full_name] = bind(ctrl, model)
     return built
 
 

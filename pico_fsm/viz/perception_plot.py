@@ -76,6 +76,12 @@ class PerceptionAxes:
         ax.legend(loc="upper right", fontsize="small", ncols=5)
         self.update(first)
 
+    def dynamic_artists(self) -> list[Any]:
+        """What ``update`` changes, lowest first (to blit them over a drawn background)."""
+        moving = [self.raw, self.smoothed, self.averaged, self.minima, self.maxima]
+        moving += self._lines + self._shades + [self.ax._left_title]
+        return sorted(moving, key=lambda a: a.get_zorder())
+
     def update(self, result: PerceptionResult, title: str | None = None) -> None:
         self.raw.set_ydata(result.raw)
         self.smoothed.set_ydata(result.smoothed)

@@ -1,0 +1,24 @@
+# Recording a run for Foxglove: `pico-fsm run --record run.mcap`. Override one value with
+# --set record.<section>.<key>=VALUE (e.g. --set record.file.averaged_scan=false).
+file:
+  compression: zstd          # zstd, lz4 or none (chunk compression inside the MCAP file)
+  chunk_size_bytes: 1048576  # MCAP chunk size; larger compresses better, seeks coarser
+  range_decimals: 3          # laser ranges rounded to 1 mm (the Hokuyo is good to +-30 mm)
+  averaged_scan: true        # also record the smoothed and averaged scan the behaviour sees
+
+frames:
+  map: map                   # the fixed frame: maze walls, path, ground-truth pose
+  robot: base_link           # PICO's body frame: laser, robot model
+
+path:
+  period_s: 1.0              # simulated seconds between updates of the path line
+  min_step_m: 0.05           # a new path point once PICO moved this far from the last one
+  thickness_m: 0.03
+  rgba: [0.1, 0.6, 1.0, 1.0]
+
+scene:
+  wall_height_m: 0.3         # walls are drawn as boxes this tall
+  wall_rgba: [0.55, 0.55, 0.6, 1.0]
+  robot_height_m: 0.35
+  robot_rgba: [1.0, 0.55, 0.1, 0.9]
+  heading_rgba: [1.0, 1.0, 1.0, 1.0]

@@ -1,0 +1,57 @@
+"""A small part of issue 6's acceptance (tools/maze_acceptance.py) in CI: whole mazes, noise on.
+
+The two corridor-challenge mazes and two small generated mazes (one with loops), seed 0: PICO
+leaves each through its exit without touching a wall. The full table: tools/maze_acceptance.py.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+
+from maze_acceptance import MazeSpec, parse_seeds, pick_mazes, run_one, totals  # noqa: E402
+
+SMALL = [
+    MazeSpec("corridor_left"),
+    MazeSpec("corridor_right"),
+    MazeSpec("gen_3x3_c1.13_w0.129_l0_s316466", 3, 3, 1.13, 0.129, 0, 316466),
+    MazeSpec("gen_3x4_c0.9_w0.06_l2_s5", 3, 4, 0.9, 0.06, 2, 5),
+]
+
+
+@pytest.mark.parametrize("spec", SMALL, ids=[s.name for s in SMALL])
+def test_pico_gets_out_of_the_maze_without_touching_a_wall(spec: MazeSpec) -> None:
+    row = run_one(spec, seed=0, max_time_s=300.0, sets=())
+    assert row["error"] is None
+    assert row["solved"], row
+    assert row["reason"] == "exit"
+    assert row["collisions"] == 0, row
+    assert row["exploration_ratio"] is not None and row["exploration_ratio"] >= 0.9
+
+
+def test_the_acceptance_set_is_deterministic_and_as_the_issue_asks() -> None:
+    specs = pick_mazes(0)
+    assert specs == pick_mazes(0)
+    generated = [s for s in specs if not s.bundled]
+    assert [s.name for s in specs if s.bundled] == ["emc2013", "corridor_left", "corridor_right"]
+    assert len(generated) == 20
+    assert sum(1 for s in generated if s.loops > 0) == 5
+    assert all(3 <= s.rows <= 7 and 3 <= s.cols <= 7 for s in generated)
+    assert all(0.8 <= s.cell_m <= 1.2 and 0.05 <= s.wall_m <= 0.15 for s in generated)
+
+
+def test_totals_count_exits_and_collisions() -> None:
+    rows = [
+        {"solved": True, "exploration_ratio": 2.0, "collisions": 0},
+        {"solved": False, "exploration_ratio": None, "collisions": 1},
+    ]
+    tot = totals(rows)
+    assert (tot["runs"], tot["solved"], tot["collisions"]) == (2, 1, 1)
+    assert tot["mean_exploration_ratio"] == 2.0
+    assert not tot["passed"]
+    assert parse_seeds("0-2") == [0, 1, 2] and parse_seeds("1,4") == [1, 4]

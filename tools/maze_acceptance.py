@@ -1,0 +1,229 @@
+"""Issue 6's acceptance: PICO gets out of whole mazes, laser noise and dust on.
+
+The bundled ``emc2013`` and the two corridor-challenge mazes, plus 20 mazes of
+``tools/gen_maze.py`` (rows and columns 3–7, cell 0.8–1.2 m, walls 0.05–0.15 m, 5 with loops)
+drawn deterministically from ``--pick-seed``; each run for every seed of ``--seeds``. Target:
+>= 95% exit and zero collisions over all runs.
+
+    .venv/bin/python tools/maze_acceptance.py [--jobs 2] [--json] [--seeds 0-2] [--max-time S]
+                                              [--only NAME...] [--set KEY=VALUE]...
+
+Prints one row per run (maze, seed, solved, reason, sim time, distance, shortest path,
+exploration ratio = distance / shortest, collisions) and the totals; exit code 0 when the
+target is met, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+
+from gen_maze import generate_maze  # noqa: E402
+
+from pico_fsm.config import parse_override  # noqa: E402
+from pico_fsm.run import Session, run_episode  # noqa: E402
+from pico_fsm.sim.maze import Maze, load_maze  # noqa: E402
+
+BUNDLED = ("emc2013", "corridor_left", "corridor_right")
+GENERATED = 20  # how many generated mazes ...
+WITH_LOOPS = 5  # ... of which this many have loops
+ROWS_COLS = (3, 7)  # inclusive
+CELL_M = (0.8, 1.2)
+WALL_M = (0.05, 0.15)
+LOOPS = (1, 3)  # walls removed in a maze with loops, inclusive
+TARGET_EXIT = 0.95
+SENSORS_ON = ("robot.noise.enabled=true",)  # noise and dust are on by default; make it explicit
+
+
+@dataclass(frozen=True)
+class MazeSpec:
+    """A maze of the acceptance set: a bundled file, or gen_maze parameters."""
+
+    name: str
+    rows: int = 0
+    cols: int = 0
+    cell_m: float = 0.0
+    wall_m: float = 0.0
+    loops: int = 0
+    seed: int = 0
+
+    @property
+    def bundled(self) -> bool:
+        return self.rows == 0
+
+    def build(self) -> Maze:
+        if self.bundled:
+            return load_maze(ROOT / "mazes" / f"{self.name}.yaml")
+        return generate_maze(self.rows, self.cols, self.cell_m, self.wall_m, self.loops, self.seed)
+
+
+def pick_mazes(pick_seed: int = 0) -> list[MazeSpec]:
+    """The 3 bundled mazes and the 20 generated ones (the first WITH_LOOPS have loops)."""
+    rng = np.random.default_rng(pick_seed)
+    specs = [MazeSpec(name) for name in BUNDLED]
+    for i in range(GENERATED):
+        rows, cols = (int(v) for v in rng.integers(ROWS_COLS[0], ROWS_COLS[1] + 1, size=2))
+        cell = round(float(rng.uniform(*CELL_M)), 2)
+        wall = round(float(rng.uniform(*WALL_M)), 3)
+        loops = int(rng.integers(LOOPS[0], LOOPS[1] + 1)) if i < WITH_LOOPS else 0
+        seed = int(rng.integers(1_000_000))
+        name = f"gen_{rows}x{cols}_c{cell:g}_w{wall:g}_l{loops}_s{seed}"
+        specs.append(MazeSpec(name, rows, cols, cell, wall, loops, seed))
+    return specs
+
+
+def run_one(spec: MazeSpec, seed: int, max_time_s: float | None, sets: tuple[str, ...]) -> dict:
+    """One episode's row of the table."""
+    overrides = [parse_override(s) for s in (*SENSORS_ON, *sets)]
+    try:
+        session = Session.build(spec.build(), seed=seed, overrides=overrides)
+        ep = run_episode(session, max_time_s=max_time_s)
+    except Exception as exc:  # one broken run must not lose the table (nor the worker pool)
+        return _failed_row(spec, seed, f"{type(exc).__name__}: {exc}")
+    return {
+        "maze": spec.name,
+        "seed": seed,
+        "solved": ep.solved,
+        "reason": ep.reason,
+        "sim_time_s": round(ep.sim_time_s, 2),
+        "wall_time_s": round(ep.wall_time_s, 2),
+        "distance_m": round(ep.distance_m, 2),
+        "shortest_path_m": None if ep.shortest_path_m is None else round(ep.shortest_path_m, 2),
+        "exploration_ratio": None
+        if ep.exploration_ratio is None
+        else round(ep.exploration_ratio, 2),
+        "collisions": len(ep.collisions),
+        "crossings": len(ep.crossings),
+        "loops_closed": _loops(session),
+        "error": ep.error,
+    }
+
+
+def _failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
+    return {
+        "maze": spec.name,
+        "seed": seed,
+        "solved": False,
+        "reason": "error",
+        "sim_time_s": 0.0,
+        "wall_time_s": 0.0,
+        "distance_m": 0.0,
+        "shortest_path_m": None,
+        "exploration_ratio": None,
+        "collisions": 0,
+        "crossings": 0,
+        "loops_closed": 0,
+        "error": error,
+    }
+
+
+def _loops(session: Session) -> int:
+    mapper = getattr(getattr(session.behaviour, "pico", None), "mapper", None)
+    return len(getattr(mapper, "loops", []))
+
+
+def _progress(row: dict) -> dict:
+    # One line per finished run on stderr: a full acceptance takes minutes.
+    print(
+        f"  {row['maze']} seed {row['seed']}: {row['reason']} at {row['sim_time_s']} s,"
+        f" {row['collisions']} collisions ({row['wall_time_s']} s wall)",
+        file=sys.stderr,
+        flush=True,
+    )
+    return row
+
+
+def totals(rows: list[dict]) -> dict[str, Any]:
+    n = len(rows)
+    solved = sum(r["solved"] for r in rows)
+    ratios = [r["exploration_ratio"] for r in rows if r["solved"] and r["exploration_ratio"]]
+    collisions = sum(r["collisions"] for r in rows)
+    rate = solved / n if n else 0.0
+    return {
+        "runs": n,
+        "solved": solved,
+        "exit_rate": round(rate, 4),
+        "collisions": collisions,
+        "runs_with_collisions": sum(1 for r in rows if r["collisions"]),
+        "mean_exploration_ratio": round(float(np.mean(ratios)), 3) if ratios else None,
+        "passed": rate >= TARGET_EXIT and collisions == 0,
+    }
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-2`` or ``0,3,5`` → a list of seeds."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        seeds += list(range(int(lo), int(hi or lo) + 1))
+    return seeds
+
+
+def print_table(rows: list[dict], tot: dict[str, Any]) -> None:
+    head = (
+        f"{'maze':<34} {'seed':>4} {'solved':>6} {'reason':<9} {'sim_s':>7} {'dist_m':>7}"
+        f" {'short_m':>7} {'ratio':>6} {'coll':>4}"
+    )
+    print(head)
+    print("-" * len(head))
+    for r in rows:
+        ratio = "-" if r["exploration_ratio"] is None else f"{r['exploration_ratio']:.2f}"
+        short = "-" if r["shortest_path_m"] is None else f"{r['shortest_path_m']:.1f}"
+        print(
+            f"{r['maze']:<34} {r['seed']:>4} {('yes' if r['solved'] else 'NO'):>6}"
+            f" {r['reason']:<9} {r['sim_time_s']:>7.1f} {r['distance_m']:>7.1f} {short:>7}"
+            f" {ratio:>6} {r['collisions']:>4}"
+        )
+    print("-" * len(head))
+    print(
+        f"solved {tot['solved']}/{tot['runs']} ({100 * tot['exit_rate']:.1f}%, target"
+        f" {100 * TARGET_EXIT:.0f}%), collisions {tot['collisions']} in"
+        f" {tot['runs_with_collisions']} runs, mean exploration ratio"
+        f" {tot['mean_exploration_ratio']} — {'PASS' if tot['passed'] else 'FAIL'}"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--jobs", type=int, default=1, help="parallel runs")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--seeds", default="0-2", help="e.g. 0-2 or 0,3")
+    ap.add_argument("--max-time", type=float, default=None, help="simulated s per run")
+    ap.add_argument("--pick-seed", type=int, default=0, help="which 20 generated mazes")
+    ap.add_argument("--only", nargs="*", default=None, help="maze names (or prefixes) to run")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
+    args = ap.parse_args(argv)
+    specs = pick_mazes(args.pick_seed)
+    if args.only:
+        specs = [s for s in specs if any(s.name.startswith(o) for o in args.only)]
+    jobs = [(s, seed) for s in specs for seed in parse_seeds(args.seeds)]
+    call = (args.max_time, tuple(args.sets))
+    if args.jobs > 1:
+        with ProcessPoolExecutor(args.jobs) as pool:
+            futures = [pool.submit(run_one, s, seed, *call) for s, seed in jobs]
+            rows = [_progress(f.result()) for f in futures]
+    else:
+        rows = [_progress(run_one(s, seed, *call)) for s, seed in jobs]
+    tot = totals(rows)
+    if args.json:
+        print(json.dumps({"runs": rows, "totals": tot}, indent=1))
+    else:
+        print_table(rows, tot)
+    return 0 if tot["passed"] else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
