@@ -177,9 +177,7 @@ def test_diagram_layout_nests_substates_inside_drive_safe() -> None:
     tops = [boxes[(s.name,)] for s in spec.states]
     for i, a in enumerate(tops):  # top-level boxes do not overlap
         for b in tops[i + 1 :]:
-            assert (
-                a.x + a.w <= b.x or b.x + b.w <= a.x or a.y + a.h <= b.y or b.y + b.h <= a.y
-            )
+            assert a.x + a.w <= b.x or b.x + b.w <= a.x or a.y + a.h <= b.y or b.y + b.h <= a.y
 
 
 def test_view_without_a_display_is_one_line_and_exit_2(tmp_path, capsys, monkeypatch) -> None:

@@ -149,7 +149,7 @@ class TopDownView:
             0.01,
             0.99,
             "",
-            transform=ax.transAxes,
+            transform=ax.figure.transFigure,  # above the maze, however the aspect fits it
             va="top",
             ha="left",
             fontsize=7,
@@ -220,7 +220,8 @@ class RunGif:
         self.every_ticks = max(1, int(every_ticks))
         self.fig = Figure(figsize=(size_in, size_in), dpi=dpi)
         FigureCanvasAgg(self.fig)
-        ax = self.fig.add_axes((0.0, 0.0, 1.0, 1.0))
+        ax = self.fig.add_axes((0.0, 0.0, 1.0, 0.9))  # the top tenth holds the label
+        ax.set_frame_on(False)
         self.view = TopDownView(ax, maze, radius_m)
         self.blitter = Blitter(self.fig)
         self.gif = GifStream(self.path, fps)

@@ -79,7 +79,7 @@ class PerceptionAxes:
     def dynamic_artists(self) -> list[Any]:
         """What ``update`` changes, lowest first (to blit them over a drawn background)."""
         moving = [self.raw, self.smoothed, self.averaged, self.minima, self.maxima]
-        moving += self._lines + self._shades + [self.ax._left_title]
+        moving += self._lines + self._shades + [self.ax._left_title]  # type: ignore[attr-defined]
         return sorted(moving, key=lambda a: a.get_zorder())
 
     def update(self, result: PerceptionResult, title: str | None = None) -> None:

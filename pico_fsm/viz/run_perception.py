@@ -22,7 +22,7 @@ from pico_fsm.viz.perception_plot import PerceptionAxes
 
 def view_title(view: PerceptionAxes) -> Any:
     """The left title ``PerceptionAxes.update`` writes (matplotlib keeps it private)."""
-    return view.ax._left_title
+    return view.ax._left_title  # type: ignore[attr-defined]
 
 
 class PerceptionGif:
