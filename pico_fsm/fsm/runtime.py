@@ -103,6 +103,29 @@ class Behaviour:
         pico.command = self._control()
         return pico.command
 
+    def adopt(self, fresh: Behaviour) -> str:
+        """Take ``fresh``'s machine and crossing patterns (just loaded from edited YAML) while
+        keeping PICO's memory, mapper, counts and logs — the live view's reload. Returns the state
+        it resumes in: the same one when the new machine still has it, else the initial."""
+        old, state = self.pico, self.state
+        new_states = {s.full_name: s for s in fresh.spec.iter_states()}
+        keep = state in new_states and not new_states[state].children
+        pico = fresh.pico  # the new machine's callables are bound to this model
+        pico.memory, pico.mapper = old.memory, old.mapper
+        pico.percept, pico.situation, pico.command = old.percept, old.situation, old.command
+        if keep:
+            fresh.built.machine.set_state(state, model=pico)  # resume: no on_enter runs again
+        else:
+            pico.memory.state_entered_t = pico.t
+        fresh.built.counts.update({k: self.built.counts.get(k, 0) for k in fresh.built.counts})
+        self.spec, self.crossings = fresh.spec, fresh.crossings
+        self._paths = {s.full_name: s.path for s in fresh.spec.iter_states()}
+        self.pico, self.built = pico, fresh.built
+        self.finished = self._outcome()
+        if self.states_visited[-1] != self.state:
+            self.states_visited.append(self.state)
+        return self.state
+
     def trigger(self, name: str) -> bool:
         """Fire another declared trigger by hand (tests, teleop). True when a transition fired."""
         drive_before = self.drive

@@ -245,29 +245,8 @@ def highlighted(view: StateDiagramView) -> list[str]:
 
 
 def adopt(behaviour: Any, fresh: Any) -> str:
-    """Give ``behaviour`` (the running one: the tick loop holds it) the machine and crossing
-    patterns of ``fresh`` (just loaded), keeping PICO's memory, mapper and logs. Returns the
-    state it resumes in: the same one when the new machine still has it, else the initial."""
-    old = behaviour.pico
-    state = behaviour.state
-    new_names = {s.full_name: s for s in fresh.spec.iter_states()}
-    keep = state in new_names and not new_names[state].children
-    pico = fresh.pico  # the new machine's callables are bound to this model
-    pico.memory, pico.mapper = old.memory, old.mapper
-    pico.percept, pico.situation, pico.command = old.percept, old.situation, old.command
-    if keep:
-        fresh.built.machine.set_state(state, model=pico)  # resume: no on_enter runs again
-    else:
-        pico.memory.state_entered_t = pico.t
-    counts = {k: behaviour.built.counts.get(k, 0) for k in fresh.built.counts}
-    fresh.built.counts.update(counts)
-    behaviour.spec, behaviour.crossings = fresh.spec, fresh.crossings
-    behaviour._paths = {s.full_name: s.path for s in fresh.spec.iter_states()}
-    behaviour.pico, behaviour.built = pico, fresh.built
-    behaviour.finished = behaviour._outcome()
-    if behaviour.states_visited[-1] != behaviour.state:
-        behaviour.states_visited.append(behaviour.state)
-    return str(behaviour.state)
+    """Swap ``fresh``'s machine into the running ``behaviour`` (see ``Behaviour.adopt``)."""
+    return str(behaviour.adopt(fresh))
 
 
 def reload_session(
