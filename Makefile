@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(BIN)/python tools/bench_laser.py
 	$(BIN)/python tools/bench_perception.py
 	$(BIN)/python tools/bench_run.py
+	$(BIN)/python tools/bench_batch.py
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache

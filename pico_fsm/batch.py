@@ -118,6 +118,11 @@ class Job:
     seed: int = 0
     settings: tuple[tuple[str, str], ...] = ()  # (FILE.dotted.path, value text) overrides
     max_time_s: float | None = None  # None: run.episode.max_time_s
+    machines_dir: str | None = None  # None: the machines/ of the pico_fsm the worker runs
+
+    @property
+    def machines(self) -> Path:
+        return Path(self.machines_dir) if self.machines_dir else MACHINES_DIR
 
     @property
     def overrides(self) -> list[Override]:
@@ -134,30 +139,32 @@ def make_jobs(
     seeds: Sequence[int] = (0,),
     sweeps: Sequence[Sweep] = (),
     max_time_s: float | None = None,
+    machines_dir: str | Path | None = None,
 ) -> list[Job]:
     """Every (maze, combination, seed), in that nesting order."""
+    machines = None if machines_dir is None else str(machines_dir)
     return [
-        Job(str(maze), seed, combo, max_time_s)
+        Job(str(maze), seed, combo, max_time_s, machines)
         for maze in mazes
         for combo in combinations(sweeps)
         for seed in seeds
     ]
 
 
-def validate(jobs: Sequence[Job], machines_dir: Path = MACHINES_DIR) -> None:
+def validate(jobs: Sequence[Job]) -> None:
     """Load every maze and every parameter combination once, before anything runs.
 
     Raises the first InputError (bad maze file, unknown YAML file or key, out-of-range value).
     """
     from pico_fsm.run import Session
 
-    stems = sorted(p.stem for p in Path(machines_dir).glob("*.yaml"))
     mazes = {job.maze: _load_maze(job.maze) for job in jobs}
-    checked: set[tuple[tuple[str, str], ...]] = set()
+    checked: set[tuple[Path, tuple[tuple[str, str], ...]]] = set()
     for job in jobs:
-        if job.settings in checked:
+        if (job.machines, job.settings) in checked:
             continue
-        checked.add(job.settings)
+        checked.add((job.machines, job.settings))
+        stems = sorted(p.stem for p in job.machines.glob("*.yaml"))
         for ov in job.overrides:
             if ov.file not in stems:
                 raise InputError(
@@ -165,7 +172,7 @@ def validate(jobs: Sequence[Job], machines_dir: Path = MACHINES_DIR) -> None:
                     f"'{ov.text}': no machine file '{ov.file}.yaml'{did_you_mean(ov.file, stems)}"
                     f" (one of: {', '.join(stems)})",
                 )
-        Session.build(mazes[job.maze], seed=0, overrides=job.overrides, machines_dir=machines_dir)
+        Session.build(mazes[job.maze], overrides=job.overrides, machines_dir=job.machines)
 
 
 # --- running ---------------------------------------------------------------------------------
@@ -197,7 +204,9 @@ def run_job(job: Job) -> dict[str, Any]:
 
     head: dict[str, Any] = {"maze": Path(job.maze).stem, "seed": job.seed, **job.params}
     try:
-        session = Session.build(_load_maze(job.maze), seed=job.seed, overrides=job.overrides)
+        session = Session.build(
+            _load_maze(job.maze), seed=job.seed, overrides=job.overrides, machines_dir=job.machines
+        )
         summary = run_episode(session, max_time_s=job.max_time_s).summary()
     except Exception as exc:  # recorded in the row, as run_episode does mid-run
         log.debug("batch run %s failed", job, exc_info=True)

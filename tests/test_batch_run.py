@@ -18,6 +18,7 @@ from pico_fsm.batch import (
     run_job,
 )
 from pico_fsm.cli import main
+from pico_fsm.errors import InputError
 from pico_fsm.paths import MAZES_DIR
 from pico_fsm.run import Session, run_episode
 from pico_fsm.sim.maze import load_maze
@@ -192,3 +193,21 @@ def test_the_progress_bar_counts_runs_on_stderr(capsys) -> None:
     bar.close()
     err = capsys.readouterr().err
     assert "2/2" in err
+
+
+def test_jobs_can_read_another_machines_directory(tmp_path: Path) -> None:
+    import shutil
+
+    from pico_fsm.batch import validate
+    from pico_fsm.paths import MACHINES_DIR
+
+    machines = tmp_path / "machines"
+    shutil.copytree(MACHINES_DIR, machines)
+    run_yaml = machines / "run.yaml"
+    run_yaml.write_text(run_yaml.read_text().replace("max_time_s: 600.0", "max_time_s: 1.5"))
+    jobs = make_jobs([CORRIDOR], [0], machines_dir=machines)
+    validate(jobs)
+    assert run_job(jobs[0])["sim_time_s"] == pytest.approx(1.5, abs=0.05)
+    (machines / "perception.yaml").unlink()
+    with pytest.raises(InputError, match="no machine file 'perception.yaml'"):
+        validate(make_jobs([CORRIDOR], [0], [Sweep(KEY, ("5",))], machines_dir=machines))
