@@ -31,6 +31,13 @@ states:
           # A crossing whose odometry position lies this near one on the Mapper's path is that
           # crossing again (a loop): more than the odometry drift around a loop, less than a cell.
           loop_tolerance_m: 0.5
+          # Take an unexplored opening the laser sees open space through first (the exit): at
+          # least open_space_fraction of the beams within ±open_space_sector_deg of it read
+          # beyond open_space_beyond_m (longer than any maze; the Hokuyo reaches 30 m).
+          prefer_open_space: true
+          open_space_beyond_m: 20.0
+          open_space_sector_deg: 25.0
+          open_space_fraction: 0.9
 
   - name: Turning
     description: Drive message 0 — turn on the spot towards the chosen opening.

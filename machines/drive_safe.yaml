@@ -109,22 +109,23 @@ transitions:
       - name: away_from_crossing
         params: {widths: 0.75}  # × the remembered corridor width from the last crossing centre
 
-  # Safety returns to the state it interrupted, once every minimum is beyond the release distance.
+  # Safety returns to the state it interrupted, once every minimum is beyond the release distance
+  # (in a corridor narrower than 2 × 0.35 m: beyond middle_share of its half width, >= 0.31 m).
   - name: SafeToNormal
     source: Safety
     dest: Normal
     conditions:
       - {name: came_from, params: {state: Normal}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}
   - name: SafeToEnter
     source: Safety
     dest: EnterCrossing
     conditions:
       - {name: came_from, params: {state: EnterCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}
   - name: SafeToExit
     source: Safety
     dest: ExitCrossing
     conditions:
       - {name: came_from, params: {state: ExitCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}

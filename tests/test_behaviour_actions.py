@@ -12,7 +12,7 @@ from pico_fsm.behaviour import actions as a
 from pico_fsm.behaviour.mapper import Mapper
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import entries
-from pico_fsm.messages import Pose, Situation
+from pico_fsm.messages import Extrema, Percept, Pose, Situation
 
 T_CROSSING = Situation("t_crossing", frozenset({"left", "right", "back"}), True, (3, 1, 0, 1))
 FOUR_WAY = Situation("four_way", frozenset({"left", "right", "ahead", "back"}), True, (3, 1, 1, 1))
@@ -121,3 +121,25 @@ def test_choose_direction_gives_the_mapper_the_yaml_loop_tolerance() -> None:
     pico = Pico(situation=T_CROSSING, mapper=mapper, percept=percept_at(corridor_walls(1.0), 0.0))
     a.choose_direction(pico, loop_tolerance_m=0.8)
     assert mapper.loop_tolerance_m == 0.8
+
+
+def test_open_space_sides_sees_the_way_out_through_an_opening() -> None:
+    angles = np.linspace(-2.35, 2.35, 1081)
+    ranges = np.full(1081, 1.0)
+    ranges[np.abs(angles - math.pi / 2) <= math.radians(30.0)] = 30.0  # nothing to the left
+    percept = Percept(0.0, Extrema((), ()), ranges, angles, Pose(0.0, 0.0, 0.0))
+    assert a.open_space_sides(Pico(percept=percept)) == ["left"]
+    assert a.open_space_sides(Pico(percept=percept), beyond_m=40.0) == []
+
+
+def test_choose_direction_prefers_the_opening_onto_open_space() -> None:
+    angles = np.linspace(-2.35, 2.35, 1081)
+    ranges = np.full(1081, 1.0)
+    ranges[np.abs(angles - math.pi / 2) <= math.radians(30.0)] = 30.0
+    percept = Percept(0.0, Extrema((), ()), ranges, angles, Pose(0.0, 0.0, 0.0))
+    pico = Pico(situation=T_CROSSING, mapper=Mapper("right_first"), percept=percept)
+    a.choose_direction(pico, strategy="right_first")
+    assert pico.memory.turn_choice == "left"  # right_first, but the exit is on the left
+    pico = Pico(situation=T_CROSSING, mapper=Mapper("right_first"), percept=percept)
+    a.choose_direction(pico, strategy="right_first", prefer_open_space=False)
+    assert pico.memory.turn_choice == "right"

@@ -174,3 +174,28 @@ def test_turn_complete_without_rules_ends_at_the_odometry_target() -> None:
     assert c.turn_complete(pico)
     pico.memory.turn_choice = "ahead"
     assert c.turn_complete(pico)  # nothing to turn
+
+
+def test_clear_of_walls_releases_in_the_middle_of_a_narrow_corridor() -> None:
+    # 0.8 m cells with 0.12 m walls: 0.34 m to either wall in the middle, below the 0.35 m
+    # release distance; the release adapts to the remembered width (95 % of 0.34 = 0.323 m).
+    pico = Pico(percept=percept_of((90.0, 0.34), (-90.0, 0.34)))
+    assert not c.clear_of_walls(pico)  # no width remembered: 0.35 m
+    pico.memory.corridor_width_m = 0.68
+    assert c.clear_of_walls(pico)
+    pico.percept = percept_of((90.0, 0.31), (-90.0, 0.37))
+    assert not c.clear_of_walls(pico)  # still off-centre: nearer than 0.323 m
+    pico.memory.corridor_width_m = 0.5  # never below min_release_m (above the safety distance)
+    pico.percept = percept_of((90.0, 0.305), (-90.0, 0.4))
+    assert not c.clear_of_walls(pico)
+
+
+def test_away_from_crossing_after_three_quarters_of_a_width() -> None:
+    pico = Pico(percept=percept_of(pose=Pose(0.0, 0.0, 0.0)))
+    assert not c.away_from_crossing(pico)  # no crossing centre marked yet
+    pico.memory.extra["crossing_xy"] = (0.0, 0.0)
+    pico.memory.corridor_width_m = 1.0
+    pico.percept = percept_of(pose=Pose(0.7, 0.0, 0.0))
+    assert not c.away_from_crossing(pico)
+    pico.percept = percept_of(pose=Pose(0.0, 0.76, 0.0))
+    assert c.away_from_crossing(pico)

@@ -394,3 +394,12 @@ def test_a_straight_corridor_is_not_a_node() -> None:
     m.turned("right")
     m.arrive([3, 0, 1, 0], (1.0, 2.0))
     assert m.nodes == [[3, 0, 2, 0], [3, 0, 0, 2]]
+
+
+def test_a_preferred_unexplored_opening_wins_over_the_strategy() -> None:
+    m = Mapper("right_first")
+    m.arrive([3, 1, 0, 1], (0.0, 2.0))
+    assert m.choose(prefer=["left"]) == "left"
+    m2 = Mapper("right_first")
+    m2.arrive([3, 1, 0, 1], (0.0, 2.0))
+    assert m2.choose(prefer=["ahead"]) == "right"  # ahead is a wall: the strategy decides

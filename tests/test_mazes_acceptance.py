@@ -20,7 +20,7 @@ SMALL = [
     MazeSpec("corridor_left"),
     MazeSpec("corridor_right"),
     MazeSpec("gen_3x3_c1.13_w0.129_l0_s316466", 3, 3, 1.13, 0.129, 0, 316466),
-    MazeSpec("gen_3x4_c0.9_w0.06_l2_s5", 3, 4, 0.9, 0.06, 2, 5),
+    MazeSpec("gen_3x7_c1.17_w0.111_l3_s729496", 3, 7, 1.17, 0.111, 3, 729496),  # with loops
 ]
 
 
@@ -43,6 +43,7 @@ def test_the_acceptance_set_is_deterministic_and_as_the_issue_asks() -> None:
     assert sum(1 for s in generated if s.loops > 0) == 5
     assert all(3 <= s.rows <= 7 and 3 <= s.cols <= 7 for s in generated)
     assert all(0.8 <= s.cell_m <= 1.2 and 0.05 <= s.wall_m <= 0.15 for s in generated)
+    assert all(s in specs for s in SMALL)  # the CI subset is part of the full acceptance
 
 
 def test_totals_count_exits_and_collisions() -> None:

@@ -6,6 +6,8 @@ import logging
 import math
 from typing import Any
 
+import numpy as np
+
 from pico_fsm.behaviour.geometry import HALF_PI, minima_in, near_minima, opposite_pair, wall_feet
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
@@ -85,9 +87,33 @@ def _odometry(pico: Pico) -> tuple[tuple[float, float], float]:
     return (pose.x, pose.y), pose.yaw
 
 
+def open_space_sides(
+    pico: Pico, beyond_m: float = 20.0, sector_deg: float = 25.0, fraction: float = 0.9
+) -> list[str]:
+    """The sides (right / ahead / left) the laser sees open space through: at least
+    ``fraction`` of the beams within ±``sector_deg`` of the side read beyond ``beyond_m`` (more
+    than any maze is long: nothing there, the way out)."""
+    if pico.percept is None or not len(pico.percept.angles):
+        return []
+    angles, ranges = pico.percept.angles, pico.percept.ranges
+    half = math.radians(sector_deg)
+    sides = []
+    for side, centre in (("right", -HALF_PI), ("ahead", 0.0), ("left", HALF_PI)):
+        sel = np.abs(angles - centre) <= half
+        if sel.any() and float(np.mean(ranges[sel] >= beyond_m)) >= fraction:
+            sides.append(side)
+    return sides
+
+
 @action("choose_direction")
 def choose_direction(
-    pico: Pico, strategy: str = "right_first", loop_tolerance_m: float = 0.5
+    pico: Pico,
+    strategy: str = "right_first",
+    loop_tolerance_m: float = 0.5,
+    prefer_open_space: bool = True,
+    open_space_beyond_m: float = 20.0,
+    open_space_sector_deg: float = 25.0,
+    open_space_fraction: float = 0.9,
 ) -> None:
     """Choose the way out of this crossing (memory.turn_choice) by the Mapper, or by the strategy.
 
@@ -97,6 +123,9 @@ def choose_direction(
     (only "back" open) is ``turn_back``. Strategies: right_first, left_first, straight_first,
     first_exit, balanced, random (the run's seeded Generator). ``loop_tolerance_m``: a crossing
     this near (odometry) one on the Mapper's path is that crossing again (a loop closes).
+    ``prefer_open_space``: an unexplored opening the laser sees open space through (see
+    :func:`open_space_sides`) is taken first — the seed's maze had arrows towards the exit, our
+    PICO has only its laser.
     """
     options = _choosable(pico)
     code = pico.situation.code
@@ -109,7 +138,12 @@ def choose_direction(
             mapper.loop_tolerance_m = float(loop_tolerance_m)
         xy, yaw = _odometry(pico)
         mapper.arrive(code, xy, heading_rad=yaw)
-        choice = mapper.choose(strategy)
+        prefer = (
+            open_space_sides(pico, open_space_beyond_m, open_space_sector_deg, open_space_fraction)
+            if prefer_open_space
+            else []
+        )
+        choice = mapper.choose(strategy, prefer=prefer)
         mapper.turned(choice)
     elif options:
         choice = _by_strategy(pico, strategy, options)

@@ -87,9 +87,27 @@ def wall_too_close(pico: Pico, safety_distance_m: float = 0.30, view_deg: float 
 
 
 @condition("clear_of_walls")
-def clear_of_walls(pico: Pico, release_distance_m: float = 0.35, view_deg: float = 125.0) -> bool:
-    """Everything is farther than the release distance (hysteresis above the safety one)."""
-    return pico.percept is not None and _nearest_m(pico, view_deg) > release_distance_m
+def clear_of_walls(
+    pico: Pico,
+    release_distance_m: float = 0.35,
+    view_deg: float = 125.0,
+    middle_share: float = 0.95,
+    min_release_m: float = 0.31,
+) -> bool:
+    """Everything is farther than the release distance (hysteresis above the safety one).
+
+    In a corridor narrower than twice the release distance (0.8 m cells with thick walls leave
+    0.65 m) even the middle is nearer than that: there the release is ``middle_share`` of half
+    the remembered corridor width, never below ``min_release_m`` (keep it above the safety
+    distance, or Safety would re-trigger at once).
+    """
+    if pico.percept is None:
+        return False
+    release = release_distance_m
+    width = pico.memory.corridor_width_m
+    if width is not None:
+        release = max(min_release_m, min(release, middle_share * width / 2.0))
+    return _nearest_m(pico, view_deg) > release
 
 
 @condition("at_crossing_centre")

@@ -214,8 +214,11 @@ class Mapper:
         self._awaiting = True
         log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
 
-    def choose(self, strategy: str | None = None) -> str:
-        """The direction to take at the current node: an unexplored opening, else back."""
+    def choose(self, strategy: str | None = None, prefer: Sequence[str] = ()) -> str:
+        """The direction to take at the current node: an unexplored opening, else back.
+
+        An unexplored opening in ``prefer`` (e.g. one the laser sees open space through: the
+        exit) is taken before the strategy's choice."""
         if self._loop_uturn:
             return "back"
         if not self._awaiting:
@@ -225,7 +228,10 @@ class Mapper:
             return self._choice  # asked again at the same crossing: the same answer
         code = self._nodes[-1].code()
         options = [SLOTS[s] for s in (1, 2, 3) if code[s] == OPEN]
-        if options:
+        preferred = [d for d in options if d in prefer]
+        if preferred:
+            choice = preferred[0]
+        elif options:
             choice = self._strategy(name).choose(options)
         else:  # backtracking: the way it first came
             choice = next((SLOTS[s] for s in range(4) if code[s] == CAME_FROM), "back")
@@ -446,10 +452,15 @@ class ReplayPlan:
         self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
         self._current = None
 
-    def choose(self, strategy: str | None = None, openings: Iterable[str] | None = None) -> str:
+    def choose(
+        self,
+        strategy: str | None = None,
+        openings: Iterable[str] | None = None,
+        prefer: Sequence[str] = (),
+    ) -> str:
         """The next direction; ``openings`` (if given) must contain it, else ReplayError.
 
-        Same call as :meth:`Mapper.choose` (the strategy is ignored: the plan decides)."""
+        Same call as :meth:`Mapper.choose` (strategy and prefer are ignored: the plan decides)."""
         if self._current is not None:
             return self._current.direction
         if self.done:
