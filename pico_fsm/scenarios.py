@@ -100,8 +100,8 @@ class Scenario:
     sensors: Sensors = Sensors()
     spawn: SpawnOffset = SpawnOffset()
     set: tuple[str, ...] = ()
-    file: str = ""
-    grid_at: tuple[int, int] = (1, 1)
+    file: str = field(default="", metadata={"internal": True})
+    grid_at: tuple[int, int] = field(default=(1, 1), metadata={"internal": True})
 
 
 @dataclass(frozen=True)
@@ -153,9 +153,6 @@ def load_scenario(path: str | Path) -> Scenario:
     if not isinstance(doc.data, dict):
         raise doc.error((), "a scenario is a mapping with name, maze and expect")
     scenario = build(Scenario, doc)
-    if "file" in doc.data or "grid_at" in doc.data:
-        bad = "file" if "file" in doc.data else "grid_at"
-        raise doc.error((bad,), f"unknown key '{bad}'")
     scenario = replace(scenario, file=str(path), grid_at=grid_location(doc, ("maze", "grid")))
     for i, text in enumerate(scenario.set):
         try:

@@ -1,7 +1,8 @@
 """Validate plain YAML data into frozen dataclasses, with file:line:col errors.
 
 A config section is a frozen dataclass; its fields say the keys, their types and defaults. Field
-metadata may add bounds: ``field(default=0.1, metadata={"min": 0.0})``. Unknown keys are errors
+metadata may add bounds: ``field(default=0.1, metadata={"min": 0.0})``, or mark a field
+``{"internal": True}`` that the loader fills and YAML may not set. Unknown keys are errors
 with a did-you-mean; so are wrong types.
 """
 
@@ -121,7 +122,12 @@ def build(cls: type[T], doc: Doc, path: PathKey = ()) -> T:
     if not isinstance(data, dict):
         raise doc.error(path, f"expected a mapping, got {data!r}")
     hints = typing.get_type_hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    # Fields marked {"internal": True} are filled by the loader (e.g. the file name), never by YAML.
+    fields = {
+        f.name: f
+        for f in dataclasses.fields(cls)  # type: ignore[arg-type]
+        if not f.metadata.get("internal")
+    }
     for key in data:
         if key not in fields:
             raise doc.error((*path, key), f"unknown key '{key}'{did_you_mean(key, fields)}")
