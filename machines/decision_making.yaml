@@ -31,6 +31,9 @@ states:
           # A crossing whose odometry position lies this near one on the Mapper's path is that
           # crossing again (a loop): more than the odometry drift around a loop, less than a cell.
           loop_tolerance_m: 0.5
+          # Returning from a dead end, a crossing farther than this from the node returned to is
+          # one driven through unnoticed on the way out: it becomes a node (ahead = came from).
+          return_tolerance_m: 0.5
           # Take an unexplored opening the laser sees open space through first (the exit): at
           # least open_space_fraction of the beams within ±open_space_sector_deg of it read
           # beyond open_space_beyond_m (longer than any maze; the Hokuyo reaches 30 m).

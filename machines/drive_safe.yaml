@@ -74,6 +74,8 @@ states:
       speed_mps: 0.05
       angular_rps: 0.4
       max_distance_m: 1.0
+      raw_window_deg: 5.0        # running median of the latest raw scan (see wall_too_close)
+      corner_margin_m: 0.08
 
 transitions:
   - name: ToSafety
@@ -81,7 +83,10 @@ transitions:
     dest: Safety
     conditions:
       - name: wall_too_close
-        params: {safety_distance_m: 0.30}  # laser to wall: 10 cm of body clearance
+        # laser to wall: 10 cm of body clearance. The averaged ranges smear a narrow wall end
+        # several cm too far; where a running median of the latest raw scan over raw_window_deg
+        # reads more than corner_margin_m nearer, that is used instead (a dust burst is narrower).
+        params: {safety_distance_m: 0.30, raw_window_deg: 5.0, corner_margin_m: 0.08}
 
   - name: CrossingAhead
     source: Normal
@@ -116,16 +121,16 @@ transitions:
     dest: Normal
     conditions:
       - {name: came_from, params: {state: Normal}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}
   - name: SafeToEnter
     source: Safety
     dest: EnterCrossing
     conditions:
       - {name: came_from, params: {state: EnterCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}
   - name: SafeToExit
     source: Safety
     dest: ExitCrossing
     conditions:
       - {name: came_from, params: {state: ExitCrossing}}
-      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}

@@ -27,6 +27,10 @@ class InputError(Exception):
         self.message = message
         super().__init__(f"{self.location}: {message}")
 
+    def __reduce__(self) -> tuple:
+        # Rebuild from both arguments: `pico-fsm scenarios --jobs N` sends errors across processes.
+        return (type(self), (self.location, self.message))
+
 
 class InputErrors(Exception):
     """Several input errors found in one pass (``pico-fsm check`` reports them all)."""
@@ -34,3 +38,6 @@ class InputErrors(Exception):
     def __init__(self, errors: list[InputError]) -> None:
         self.errors = errors
         super().__init__("\n".join(str(e) for e in errors))
+
+    def __reduce__(self) -> tuple:
+        return (type(self), (self.errors,))

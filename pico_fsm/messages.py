@@ -99,6 +99,10 @@ class Percept:
     ranges: np.ndarray  # smoothed and averaged ranges, m
     angles: np.ndarray  # rad per index
     odometry: Pose = field(default_factory=lambda: Pose(0.0, 0.0, 0.0))  # noisy estimate
+    # The latest scan's sanitised ranges and validity (None: not given). Averaging smears a
+    # narrow obstacle (a wall end) into the far readings beside it; Safety looks at these too.
+    raw: np.ndarray | None = None  # m
+    valid: np.ndarray | None = None  # bool per index
 
 
 @dataclass(frozen=True)

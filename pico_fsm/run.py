@@ -226,6 +226,8 @@ def run_episode(
                 ranges=perceived.averaged,
                 angles=perceived.angles,
                 odometry=world.odometry,
+                raw=perceived.raw,
+                valid=perceived.valid,
             )
             t2 = clock()
             twist = behaviour.step(percept)

@@ -84,3 +84,15 @@ def test_set_override_errors_name_the_option() -> None:
 
 def test_cli_usage_error_exits_2(capsys) -> None:
     assert main(["no-such-command"]) == 2
+
+
+def test_input_errors_survive_pickling_across_processes() -> None:
+    import pickle
+
+    from pico_fsm.errors import InputErrors, Location
+
+    err = InputError(Location("m.yaml", 3, 5), "unknown key 'x'")
+    back = pickle.loads(pickle.dumps(err))
+    assert str(back) == "m.yaml:3:5: unknown key 'x'" and back.location.line == 3
+    many = pickle.loads(pickle.dumps(InputErrors([err, err])))
+    assert [str(e) for e in many.errors] == [str(err)] * 2

@@ -354,7 +354,7 @@ def test_revisiting_a_crossing_on_the_path_closes_the_loop_at_both_ends() -> Non
     m.turned("left")  # west
     m.arrive([3, 0, 0, 1], (0.0, 2.0))  # D
     m.turned("left")  # south, back into A from its north
-    m.arrive([3, 1, 1, 0], (0.1, -0.12))  # A again, with odometry drift
+    m.arrive([3, 0, 1, 1], (0.1, -0.12))  # A again from the north, with odometry drift
     assert len(m.loops) == 1 and m.loops[0].node_index == 1
     assert len(m.nodes) == 5  # nothing pushed
     assert m.nodes[-1] == [4, 2, 0, 0]  # D: the closing passage is a dead end

@@ -110,6 +110,7 @@ def choose_direction(
     pico: Pico,
     strategy: str = "right_first",
     loop_tolerance_m: float = 0.5,
+    return_tolerance_m: float = 0.5,
     prefer_open_space: bool = True,
     open_space_beyond_m: float = 20.0,
     open_space_sector_deg: float = 25.0,
@@ -122,7 +123,9 @@ def choose_direction(
     rewritten in the new frame. Without one: the strategy picks among the openings. A dead end
     (only "back" open) is ``turn_back``. Strategies: right_first, left_first, straight_first,
     first_exit, balanced, random (the run's seeded Generator). ``loop_tolerance_m``: a crossing
-    this near (odometry) one on the Mapper's path is that crossing again (a loop closes).
+    this near (odometry) one on the Mapper's path is that crossing again (a loop closes);
+    ``return_tolerance_m``: returning from a dead end, a crossing farther than this from the node
+    returned to is one missed on the way out.
     ``prefer_open_space``: an unexplored opening the laser sees open space through (see
     :func:`open_space_sides`) is taken first — the seed's maze had arrows towards the exit, our
     PICO has only its laser.
@@ -136,6 +139,8 @@ def choose_direction(
     if mapper is not None and code is not None:
         if hasattr(mapper, "loop_tolerance_m"):  # the YAML's value, not the Mapper's default
             mapper.loop_tolerance_m = float(loop_tolerance_m)
+        if hasattr(mapper, "return_tolerance_m"):
+            mapper.return_tolerance_m = float(return_tolerance_m)
         xy, yaw = _odometry(pico)
         mapper.arrive(code, xy, heading_rad=yaw)
         prefer = (

@@ -14,6 +14,7 @@ from pico_fsm.behaviour.geometry import (
     near_minima,
     nearest_obstacle,
     opposite_pair,
+    safety_ranges,
     wall_feet,
     wrap_angle,
 )
@@ -72,18 +73,28 @@ def entering_crossing(
     return not _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg)
 
 
-def _nearest_m(pico: Pico, view_deg: float) -> float:
+def _nearest_m(
+    pico: Pico, view_deg: float, raw_window_deg: float = 5.0, corner_margin_m: float = 0.08
+) -> float:
     if pico.percept is None:
         return math.inf
     p = pico.percept
-    near = nearest_obstacle(p.extrema.minima, p.ranges, p.angles, math.radians(view_deg))
+    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
+    near = nearest_obstacle(p.extrema.minima, ranges, p.angles, math.radians(view_deg))
     return near[1] if near is not None else math.inf
 
 
 @condition("wall_too_close")
-def wall_too_close(pico: Pico, safety_distance_m: float = 0.30, view_deg: float = 125.0) -> bool:
-    """Something is closer than the safety distance (a minimum, or any range within ±view_deg)."""
-    return _nearest_m(pico, view_deg) < safety_distance_m
+def wall_too_close(
+    pico: Pico,
+    safety_distance_m: float = 0.30,
+    view_deg: float = 125.0,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
+) -> bool:
+    """Something is closer than the safety distance (a minimum, or any range within ±view_deg;
+    a wall end the averaging smears is taken from the raw scan, see ``safety_ranges``)."""
+    return _nearest_m(pico, view_deg, raw_window_deg, corner_margin_m) < safety_distance_m
 
 
 @condition("clear_of_walls")
@@ -93,6 +104,8 @@ def clear_of_walls(
     view_deg: float = 125.0,
     middle_share: float = 0.95,
     min_release_m: float = 0.31,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
 ) -> bool:
     """Everything is farther than the release distance (hysteresis above the safety one).
 
@@ -107,7 +120,7 @@ def clear_of_walls(
     width = pico.memory.corridor_width_m
     if width is not None:
         release = max(min_release_m, min(release, middle_share * width / 2.0))
-    return _nearest_m(pico, view_deg) > release
+    return _nearest_m(pico, view_deg, raw_window_deg, corner_margin_m) > release
 
 
 @condition("at_crossing_centre")

@@ -28,6 +28,7 @@ from pico_fsm.behaviour.geometry import (
     one_wall_state,
     opposite_pair,
     pair_state,
+    safety_ranges,
     wall_feet,
     wrap_angle,
 )
@@ -251,6 +252,8 @@ def safety_escape(
     max_distance_m: float = 1.0,
     escape_deg: float = 30.0,
     view_deg: float = 125.0,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
 ) -> Twist:
     """Safety Driving: creep away from the closest obstacle, turning away from it.
 
@@ -261,9 +264,9 @@ def safety_escape(
     p = pico.percept
     if p is None:
         return STOP
-    near = nearest_obstacle(
-        _minima(pico, max_distance_m), p.ranges, p.angles, math.radians(view_deg)
-    )
+    # The same ranges as wall_too_close: escape from the wall end that triggered Safety.
+    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
+    near = nearest_obstacle(_minima(pico, max_distance_m), ranges, p.angles, math.radians(view_deg))
     if near is None or near[1] > max_distance_m:
         return STOP
     theta = near[0]

@@ -225,3 +225,33 @@ def nearest_obstacle(
         if np.isfinite(values[i]) and (out is None or values[i] < out[1]):
             out = (float(angles[sel[i]]), float(values[i]))
     return out
+
+
+def safety_ranges(
+    averaged: np.ndarray,
+    angles: np.ndarray,
+    raw: np.ndarray | None,
+    valid: np.ndarray | None,
+    raw_window_deg: float,
+    corner_margin_m: float,
+) -> np.ndarray:
+    """The averaged ranges, except where the latest raw scan sees something markedly nearer.
+
+    The wide close-range smoothing window mixes a narrow obstacle (a wall end met diagonally,
+    0.08 m across) with the far readings beside it, so it reads several cm too far: PICO touched
+    wall ends with every averaged range above the safety distance. A running median of the raw
+    beams over ``raw_window_deg`` keeps the wall end but drops a dust burst (narrower than half
+    the window) and most noise; it replaces the averaged range only where it is more than
+    ``corner_margin_m`` nearer, so flat walls read as before.
+    """
+    if raw is None or raw.shape != averaged.shape or averaged.size < 2:
+        return averaged
+    step = abs(float(angles[1] - angles[0])) or 1.0
+    half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+    values = np.where(np.isfinite(raw), raw, np.inf)
+    if valid is not None and valid.shape == raw.shape:
+        values = np.where(valid, values, np.inf)  # ignored / masked beams: never near
+    padded = np.pad(values, half, constant_values=np.inf)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
+    median = np.partition(windows, half, axis=1)[:, half]
+    return np.where(averaged - median > corner_margin_m, median, averaged)

@@ -68,6 +68,8 @@ class MapperParams:
 
     strategy: StrategyName = "right_first"  # which unexplored opening to take first
     loop_tolerance_m: float = field(default=0.5, metadata={"min": 0.0})  # revisit radius, m
+    # returning: a crossing farther than this from the node returned to was missed going out, m
+    return_tolerance_m: float = field(default=0.5, metadata={"min": 0.0})
 
 
 def absolute(frame: int, slot: int) -> int:
@@ -122,19 +124,21 @@ class Mapper:
         strategy: str = "right_first",
         rng: np.random.Generator | None = None,
         loop_tolerance_m: float = 0.5,
+        return_tolerance_m: float = 0.5,
     ) -> None:
         if not loop_tolerance_m >= 0.0:
             raise ValueError(f"loop_tolerance_m must be >= 0, got {loop_tolerance_m}")
         self.strategy = check_strategy(strategy)
         self.rng = rng
         self.loop_tolerance_m = float(loop_tolerance_m)
+        self.return_tolerance_m = float(return_tolerance_m)
         self._strategies: dict[str, Strategy] = {}
         self._strategy(strategy)  # 'random' without a Generator fails here, not mid-run
         self.reset()
 
     @classmethod
     def from_params(cls, params: MapperParams, rng: np.random.Generator | None = None) -> Mapper:
-        return cls(params.strategy, rng, params.loop_tolerance_m)
+        return cls(params.strategy, rng, params.loop_tolerance_m, params.return_tolerance_m)
 
     # -- state -----------------------------------------------------------------------------
 
@@ -198,20 +202,25 @@ class Mapper:
         if heading_rad is not None:
             self._heading = heading_index(heading_rad)
         if self._returning and self._nodes:
+            if self._missed_on_the_way_out(arrival, xy):
+                self._push(arrival, xy, back=DEAD_END, ahead=CAME_FROM)
+                self._returning = False
+                log.debug("mapper: missed crossing found returning, %s", self._nodes[-1].code())
+                return
             self._arrive_back(arrival)
             return
         self._returning = False
-        known = [None if n.start and n.is_corridor() else n.position for n in self._nodes]
+        known = [
+            None
+            if (n.start and n.is_corridor()) or not self._could_close(i, arrival)
+            else n.position
+            for i, n in enumerate(self._nodes)
+        ]
         closure = find_revisit(xy, known, self.loop_tolerance_m)
         if closure is not None:
             self._close_loop(closure)
             return
-        cells = [WALL] * 4
-        for s in (1, 2, 3):
-            cells[absolute(self._heading, s)] = arrival[s]
-        cells[absolute(self._heading, SLOT["back"])] = CAME_FROM
-        self._nodes.append(_Node(cells, self._heading, xy))
-        self._awaiting = True
+        self._push(arrival, xy, back=CAME_FROM)
         log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
 
     def choose(self, strategy: str | None = None, prefer: Sequence[str] = ()) -> str:
@@ -315,6 +324,41 @@ class Mapper:
         node.cells[absolute(self._heading, SLOT["back"])] = CAME_FROM
         node.frame = self._heading
         self._choice = None
+
+    def _push(
+        self, arrival: tuple[int, int, int, int], xy: XY, back: int, ahead: int | None = None
+    ) -> None:
+        cells = [WALL] * 4
+        for s in (1, 2, 3):
+            cells[absolute(self._heading, s)] = arrival[s]
+        cells[absolute(self._heading, SLOT["back"])] = back
+        if ahead is not None:
+            cells[absolute(self._heading, SLOT["ahead"])] = ahead
+        self._nodes.append(_Node(cells, self._heading, xy))
+        self._awaiting = True
+
+    def _missed_on_the_way_out(self, arrival: tuple[int, int, int, int], xy: XY) -> bool:
+        # Returning from a dead end, PICO meets a crossing far from the node it returns to: one
+        # it drove through unnoticed on the way out. Straight on leads back to that node (every
+        # bend is a node), so it is pushed with ahead = came from, back = dead end; its other
+        # openings are explored before returning further. Without a way ahead it cannot be
+        # placed: taken for the node returned to, as before.
+        top = self._nodes[-1]
+        if top.position is None or arrival[SLOT["ahead"]] != OPEN:
+            return False
+        return math.dist(xy, top.position) > self.return_tolerance_m
+
+    def _could_close(self, index: int, arrival: tuple[int, int, int, int]) -> bool:
+        # A loop closes into a known node only through one of its openings, and the openings
+        # seen must match the stored ones (one misread allowed): a new crossing that merely lies
+        # near a known one by drifted odometry is not a revisit.
+        node = self._nodes[index]
+        entered = (self._heading + 2) % 4
+        if node.cells[entered] == WALL:
+            return False
+        seen = {entered} | {absolute(self._heading, s) for s in (1, 2, 3) if arrival[s] == OPEN}
+        stored = {d for d in range(4) if node.cells[d] != WALL}
+        return len(seen ^ stored) <= 1
 
     def _arrive_back(self, arrival: tuple[int, int, int, int]) -> None:
         node = self._nodes[-1]

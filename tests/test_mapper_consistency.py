@@ -1,0 +1,54 @@
+"""The Mapper checks positions and openings: missed crossings and false loop closures."""
+
+from __future__ import annotations
+
+from pico_fsm.behaviour.mapper import Mapper
+
+
+def test_a_crossing_missed_on_the_way_out_becomes_a_node_when_returning() -> None:
+    m = Mapper("right_first", loop_tolerance_m=0.5, return_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 1, 1, 0], (0.0, 0.0))  # A, arriving north
+    assert m.choose() == "right"
+    m.turned("right")  # east, along a corridor with an unnoticed T at (2, 0)
+    m.dead_end((4.0, 0.0))  # the corridor ends: drive back west
+    assert m.returning
+    m.arrive([3, 1, 1, 0], (2.0, 0.0))  # the T, seen now: 2 m from A, ahead (west) open
+    assert not m.returning
+    assert len(m.nodes) == 3 and m.nodes[-1] == [4, 1, 2, 0]  # back = dead end, ahead = A
+    assert m.choose() == "right"  # its unexplored opening (north) comes first
+    m.turned("right")
+    m.dead_end((2.0, 2.0))
+    m.arrive([3, 1, 0, 1], (2.0, 0.0))  # back at the T, arriving south
+    assert m.choose() == "right"  # only the way to A (came from) is left: pop
+    m.turned("right")
+    m.arrive([3, 1, 0, 1], (0.0, 0.0))  # A, arriving from the east
+    assert m.nodes[-1] == [4, 1, 0, 2]  # A's north (right) still unexplored, east a dead end
+
+
+def test_returning_near_the_node_is_that_node() -> None:
+    m = Mapper("right_first", return_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 1, 1, 0], (0.0, 0.0))
+    m.turned("right")
+    m.dead_end((2.0, 0.0))
+    m.arrive([3, 1, 0, 1], (0.2, 0.1))  # A again, with drift
+    assert len(m.nodes) == 2 and m.nodes[-1] == [4, 1, 0, 2]
+
+
+def test_a_new_crossing_near_a_known_one_with_other_openings_is_not_a_loop() -> None:
+    m = Mapper("left_first", loop_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 0, 0, 1], (0.0, 0.0))  # A: a left corner, arriving north
+    m.turned("left")  # west
+    m.arrive([3, 1, 0, 1], (-0.3, 0.2))  # B: a T open N and S, its odometry drifted near A
+    assert not m.loops and len(m.nodes) == 3
+    # ... while arriving at A through a branch A never had open is not A either
+    m2 = Mapper("left_first", loop_tolerance_m=0.5)
+    m2.reset(start_xy=(0.0, -2.0))
+    m2.arrive([3, 1, 0, 1], (0.0, 0.0))  # A: a T, right (east) and left (west) open
+    m2.turned("left")  # west
+    m2.arrive([3, 0, 0, 1], (-1.0, 0.0))  # B: left corner, now heading south
+    m2.turned("left")  # south
+    m2.arrive([3, 1, 1, 0], (0.2, -0.3))  # near A, but arriving from the north of A (a wall)
+    assert not m2.loops
