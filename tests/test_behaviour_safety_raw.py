@@ -65,3 +65,31 @@ def test_safety_escape_turns_away_from_the_wall_end() -> None:
     twist = ctl.safety_escape(pico_of(raw, smeared(raw)))
     # The post is ahead-left: back off (cos 40° > 0) and turn right, bringing it towards 120°.
     assert twist.linear_x < 0.0 and twist.angular_z < 0.0
+
+
+def test_safety_ranges_equal_the_full_running_median_rule() -> None:
+    """The shortcut (medians only where the window minimum is nearer, and near) changes no value
+    below ``near_m``, where every safety decision is made."""
+    import math
+
+    from pico_fsm.behaviour.geometry import safety_ranges
+
+    rng = np.random.default_rng(7)
+    angles = np.linspace(-3 * math.pi / 4, 3 * math.pi / 4, 1081)
+    for _ in range(20):
+        averaged = 0.3 + rng.random(1081) * 2.0
+        raw = averaged + rng.normal(0.0, 0.05, 1081)
+        raw[rng.integers(0, 1081, 30)] -= 0.5  # narrow dips and a few wide ones
+        raw[400:440] = 0.2
+        valid = rng.random(1081) > 0.05
+        half = round(math.radians(5.0) / 2.0 / (angles[1] - angles[0]))
+        values = np.where(valid & np.isfinite(raw), raw, np.inf)
+        windows = np.lib.stride_tricks.sliding_window_view(
+            np.pad(values, half, constant_values=np.inf), 2 * half + 1
+        )
+        median = np.partition(windows, half, axis=1)[:, half]
+        expected = np.where(averaged - median > 0.08, median, averaged)
+        got = safety_ranges(averaged, angles, raw, valid, 5.0, 0.08, near_m=1.0)
+        near = expected < 1.0
+        np.testing.assert_array_equal(got[near], expected[near])
+        assert np.all(got[~near] >= 1.0)

@@ -211,14 +211,23 @@ class CrossingPatterns:
             found = minima_in(percept.extrema.minima, lo, hi, dlo * width_m, dhi * width_m)
             return bool(found) == (kind == "minimum")
         fraction = d.fraction if rule.fraction is None else rule.fraction
-        ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=-1.0)
-        angles = np.asarray(percept.angles, dtype=float)
+        free_ranges, blocked_ranges, angles = self._sector_arrays(percept)
         if kind == "free":
             beyond = d.free_beyond if rule.beyond is None else rule.beyond
-            return fraction_beyond(ranges, angles, lo, hi, beyond * width_m) >= fraction
+            return fraction_beyond(free_ranges, angles, lo, hi, beyond * width_m) >= fraction
         within = d.blocked_within if rule.within is None else rule.within
-        ranges = np.where(ranges < 0.0, np.inf, ranges)  # NaN is not a wall either
-        return fraction_within(ranges, angles, lo, hi, within * width_m) >= fraction
+        return fraction_within(blocked_ranges, angles, lo, hi, within * width_m) >= fraction
+
+    def _sector_arrays(self, percept: Percept) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The percept's ranges prepared for free/blocked rules, once per percept (every rule
+        of every pattern reads them): NaN is neither open space nor a wall."""
+        cached = getattr(self, "_sectors", None)
+        if cached is not None and cached[0] is percept:
+            return cached[1]
+        ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=-1.0)
+        arrays = (ranges, np.where(ranges < 0.0, np.inf, ranges), np.asarray(percept.angles, float))
+        self._sectors = (percept, arrays)
+        return arrays
 
     def all_hold(self, rules: Sequence[Rule], percept: Percept, width_m: float) -> bool:
         return all(self.holds(r, percept, width_m) for r in rules)

@@ -20,6 +20,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from pico_fsm.messages import Extremum
+from pico_fsm.perception.extrema import sliding_min
 
 HALF_PI = 0.5 * math.pi
 FOOT_TOLERANCE = 0.1  # a wall foot's neighbours read at most 10 % beyond d/cos(span)
@@ -234,6 +235,7 @@ def safety_ranges(
     valid: np.ndarray | None,
     raw_window_deg: float,
     corner_margin_m: float,
+    near_m: float = 1.0,
 ) -> np.ndarray:
     """The averaged ranges, except where the latest raw scan sees something markedly nearer.
 
@@ -242,7 +244,9 @@ def safety_ranges(
     wall ends with every averaged range above the safety distance. A running median of the raw
     beams over ``raw_window_deg`` keeps the wall end but drops a dust burst (narrower than half
     the window) and most noise; it replaces the averaged range only where it is more than
-    ``corner_margin_m`` nearer, so flat walls read as before.
+    ``corner_margin_m`` nearer, so flat walls read as before. Only obstacles nearer than
+    ``near_m`` are looked for (beyond it every safety threshold is far exceeded): that keeps the
+    medians to the few beams that matter.
     """
     if raw is None or raw.shape != averaged.shape or averaged.size < 2:
         return averaged
@@ -251,7 +255,16 @@ def safety_ranges(
     values = np.where(np.isfinite(raw), raw, np.inf)
     if valid is not None and valid.shape == raw.shape:
         values = np.where(valid, values, np.inf)  # ignored / masked beams: never near
+    # The median is never below the window's minimum, so only where that minimum is markedly
+    # nearer can the median be: compute it there alone (a few beams a tick, not all 1081).
+    lowest = sliding_min(values, half)
+    candidates = np.flatnonzero((averaged - lowest > corner_margin_m) & (lowest < near_m))
+    if candidates.size == 0:
+        return averaged
     padded = np.pad(values, half, constant_values=np.inf)
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)[candidates]
     median = np.partition(windows, half, axis=1)[:, half]
-    return np.where(averaged - median > corner_margin_m, median, averaged)
+    out = averaged.copy()
+    nearer = averaged[candidates] - median > corner_margin_m
+    out[candidates[nearer]] = median[nearer]
+    return out
