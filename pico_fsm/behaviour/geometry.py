@@ -193,23 +193,16 @@ def fraction_beyond(
     ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
 ) -> float:
     """The fraction of the beams in [lo, hi] whose averaged range exceeds ``distance_m``."""
-    sel = sector_mask(angles, lo_rad, hi_rad)
-    n = int(np.count_nonzero(sel))
-    if n == 0:
-        return 0.0
-    values = ranges[sel]
-    return float(np.count_nonzero(values > distance_m)) / n
+    values = ranges[sector_mask(angles, lo_rad, hi_rad)]
+    return float(np.count_nonzero(values > distance_m)) / values.size if values.size else 0.0
 
 
 def fraction_within(
     ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
 ) -> float:
     """The fraction of the beams in [lo, hi] whose averaged range is at most ``distance_m``."""
-    sel = sector_mask(angles, lo_rad, hi_rad)
-    n = int(np.count_nonzero(sel))
-    if n == 0:
-        return 0.0
-    return float(np.count_nonzero(ranges[sel] <= distance_m)) / n
+    values = ranges[sector_mask(angles, lo_rad, hi_rad)]
+    return float(np.count_nonzero(values <= distance_m)) / values.size if values.size else 0.0
 
 
 def nearest_obstacle(
