@@ -11,7 +11,7 @@ import argparse
 import math
 from pathlib import Path
 
-from pico_fsm.commands._common import add_seed_argument, add_set_argument
+from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
 from pico_fsm.commands.scan import check_free, parse_pose
 from pico_fsm.config import Override, parse_override
 from pico_fsm.errors import InputError, Location
@@ -24,13 +24,7 @@ STILL_S = 1.0  # a GIF of a standing robot covers this much simulated time
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "maze",
-        nargs="?",
-        type=Path,
-        default=None,
-        help="maze file (default: the bundled EMC 2013 maze)",
-    )
+    add_maze_argument(parser)
     motion = parser.add_mutually_exclusive_group()
     motion.add_argument(
         "--pose",
@@ -110,7 +104,6 @@ def _commands(args: argparse.Namespace, config: SimConfig) -> list[Twist]:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from pico_fsm.paths import DEFAULT_MAZE
     from pico_fsm.perception.params import load_perception_params
     from pico_fsm.perception.pipeline import Pipeline
     from pico_fsm.sim.maze import load_maze
@@ -124,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     overrides = _split_overrides(args.overrides)
     params = load_perception_params(overrides=overrides)
     config = load_sim_config(overrides=overrides)
-    maze = load_maze(args.maze if args.maze is not None else DEFAULT_MAZE)
+    maze = load_maze(args.maze)
     pose = parse_pose(args.pose) if args.pose is not None else maze.spawn
     check_free(
         maze, pose, config.robot.radius_m, "--pose" if args.pose else maze.source or maze.name

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pico_fsm.commands._common import add_seed_argument, add_set_argument
+from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
 from pico_fsm.config import Override, parse_override
 from pico_fsm.errors import InputError, Location
 from pico_fsm.messages import Pose
@@ -22,13 +22,7 @@ DEFAULT_OUT = Path("runs/scan.png")
 
 def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
     """MAZE, --seed and --set robot.* (shared with ``teleop``)."""
-    parser.add_argument(
-        "maze",
-        nargs="?",
-        type=Path,
-        default=None,
-        help="maze file (default: the bundled EMC 2013 maze)",
-    )
+    add_maze_argument(parser)
     add_seed_argument(parser)
     add_set_argument(parser, "robot.noise.enabled=false")
 
@@ -75,11 +69,10 @@ def sim_overrides(texts: list[str]) -> list[Override]:
 
 def load_setup(args: argparse.Namespace) -> tuple[Maze, SimConfig, np.random.Generator]:
     """The maze, the robot config (with overrides) and the seeded generator a command runs on."""
-    from pico_fsm.paths import DEFAULT_MAZE
     from pico_fsm.sim.maze import load_maze
 
     config = load_sim_config(overrides=sim_overrides(args.overrides))
-    maze = load_maze(args.maze if args.maze is not None else DEFAULT_MAZE)
+    maze = load_maze(args.maze)
     return maze, config, np.random.default_rng(args.seed)
 
 
