@@ -179,3 +179,33 @@ def test_every_fired_transition_is_logged_at_debug(
         b.step(percept(1.5))
     msgs = [r.getMessage() for r in caplog.records if r.name == "pico_fsm.fsm.builder"]
     assert msgs == ["t=1.500 Kid: Kid_A --tick--> Kid_B (child.yaml:9 A→B)"]
+
+
+DURING = """\
+name: Busy
+initial: Outer
+states:
+  - name: Outer
+    during: [{name: tb_log, params: {text: outer}}]
+    initial: A
+    children:
+      - {name: A, controller: tb_speed, during: [{name: tb_log, params: {text: a}}]}
+      - {name: B, controller: tb_speed}
+    transitions:
+      - {source: A, dest: B, conditions: [{name: tb_flag, params: {key: ab}}]}
+"""
+
+
+def test_during_actions_run_every_tick_outermost_first_after_the_transitions(
+    tmp_path: Path,
+) -> None:
+    p = tmp_path / "busy.yaml"
+    p.write_text(DURING, encoding="utf-8")
+    b = Behaviour(load_machine(p), crossings=None, mapper_factory=None)
+    b.step(percept(0.0))
+    b.step(percept(0.025))
+    assert b.pico.memory.extra["log"] == ["outer", "a", "outer", "a"]
+    b.pico.memory.extra["ab"] = True
+    b.step(percept(0.05))  # the transition fires first, then the new leaf B runs (only Outer's)
+    assert b.state == "Outer_B"
+    assert b.pico.memory.extra["log"][4:] == ["outer"]

@@ -210,3 +210,13 @@ def test_check_machines_collects_every_error_and_skips_other_yaml(tmp_path: Path
     assert [str(e) for e in check_machines([tmp_path / "missing.yaml"])][0].endswith(
         "missing.yaml: no such file or directory"
     )
+
+
+def test_during_actions_are_resolved_at_load(tmp_path: Path) -> None:
+    text = GOOD.replace(
+        "    params: {speed_mps: 0.3}\n", "    params: {speed_mps: 0.3}\n    during: [tl_nte]\n"
+    )
+    err = one_error(tmp_path, text)
+    assert err == "m.yaml:7:14: unknown action 'tl_nte' (did you mean 'tl_note'?)"
+    spec = load_machine(write(tmp_path, text.replace("tl_nte", "tl_note")))
+    assert [a.name for a in spec.state(("A",)).during] == ["tl_note"]

@@ -19,6 +19,8 @@ so transitions never looks a name up itself.
    else is tried that tick (at most one transition per tick). Its ``before`` actions run, then
    the exited states' ``on_exit``, the entered states' ``on_enter`` (outer to inner), then its
    ``after`` actions.
+5. Then, whether or not one fired, the ``during`` actions of the active leaf and its ancestors
+   run (outermost first), before the runtime calls the leaf's controller.
 
 The builder registers, for every leaf, its candidates in exactly this order with transitions
 (which tries a source state's transitions in insertion order and stops at the first that fires).
@@ -57,6 +59,7 @@ class BuiltMachine:
     machine: HierarchicalMachine
     model: Any
     controllers: dict[str, Callable[[], Any]]  # full leaf name -> bound controller
+    during: dict[str, list[Callable[[], Any]]] = field(default_factory=dict)  # leaf -> actions
     counts: dict[str, int] = field(default_factory=dict)  # declared transition id -> times fired
     fired: list[TransitionSpec] = field(default_factory=list)  # this tick's (at most one)
 
@@ -72,6 +75,11 @@ class BuiltMachine:
         self.fired.clear()
         self.machine.trigger_event(self.model, trigger)
         return self.fired[0] if self.fired else None
+
+    def run_during(self) -> None:
+        """The active leaf's ``during`` actions (and its ancestors', outermost first)."""
+        for act in self.during.get(self.state, ()):
+            act()
 
 
 def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
@@ -94,6 +102,7 @@ def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
         ctrl = spec.controller_of(leaf.path)
         if ctrl is not None:  # a final state may still drive (Exit: on out of the mouth)
             built.controllers[leaf.full_name] = bind(ctrl, model)
+        built.during[leaf.full_name] = [bind(a, model) for a in spec.during_of(leaf.path)]
         if leaf.final:
             continue
         for t in spec.transitions_for_leaf(leaf.path):

@@ -45,6 +45,8 @@ def _state_label(spec: MachineSpec, st: StateSpec) -> str:
         acts = [a.name for a in st.on_enter]
         if acts:
             parts.append("entry / " + ", ".join(acts))
+    if st.during:
+        parts.append("do / " + ", ".join(a.name for a in st.during))
     return " · ".join(parts)
 
 

@@ -12,6 +12,7 @@ The file is in the shape transitions' ``HierarchicalMachine`` takes, plus a few 
         params: {beta: 2.0}          # its parameters
         on_enter: [remember_width]   # actions: a name, or {name, params}
         on_exit: []
+        during: [calibrate_heading]  # actions run every tick while the state is active
       - name: DriveSafe
         include: drive_safe.yaml     # the included file's states become the children
       - name: Inline
@@ -71,6 +72,7 @@ STATE_KEYS = (
     "drive",
     "on_enter",
     "on_exit",
+    "during",
     "outcome",
 )
 TRANSITION_KEYS = (
@@ -320,6 +322,7 @@ class _Loader:
             controller=controller,
             on_enter=self.calls(doc, (*path, "on_enter"), "action", me),
             on_exit=self.calls(doc, (*path, "on_exit"), "action", me),
+            during=self.calls(doc, (*path, "during"), "action", me),
             children=children,
             initial=initial,
             outcome=outcome,

@@ -7,7 +7,8 @@
 Each step: ``pico.percept`` is set; ``pico.situation`` comes from the crossing patterns; the
 ``tick`` trigger tries the active state's transitions in the order documented in
 :mod:`pico_fsm.fsm.builder` (outermost source first, then file order; at most one fires); then the
-active leaf state's controller computes ``pico.command``.
+active leaf state's ``during`` actions run (its ancestors' first); then its controller computes
+``pico.command``.
 
 Bookkeeping the runtime does for every state change, so no YAML has to ask for it:
 ``pico.memory.state_entered_t`` (the simulated time the active state was entered; read by
@@ -100,6 +101,7 @@ class Behaviour:
             fired = self.built.tick("tick")
             if fired is not None:
                 self._after_transition(drive_before)
+            self.built.run_during()
         pico.command = self._control()
         return pico.command
 

@@ -48,6 +48,7 @@ class StateSpec:
     controller: CallSpec | None = None
     on_enter: tuple[CallSpec, ...] = ()
     on_exit: tuple[CallSpec, ...] = ()
+    during: tuple[CallSpec, ...] = ()  # actions run every tick while active (UML "do")
     children: tuple[StateSpec, ...] = ()
     initial: str | None = None  # local name of the initial child
     outcome: str | None = None  # set on final states: what ``Behaviour.finished`` reports
@@ -152,6 +153,10 @@ class MachineSpec:
             if c is not None:
                 return c
         return None
+
+    def during_of(self, path: StatePath) -> tuple[CallSpec, ...]:
+        """The ``during`` actions of a leaf and its ancestors, outermost first."""
+        return tuple(a for n in range(1, len(path) + 1) for a in self.state(path[:n]).during)
 
     def transitions_for_leaf(self, leaf: StatePath) -> list[TransitionSpec]:
         """The transitions a tick tries in this leaf state, in priority order (see builder)."""
