@@ -129,11 +129,13 @@ transitions:
     dest: DriveSafe_ExitCrossing
     conditions:
       - name: turn_complete
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0}
+        # with the heading reference: also within axis_tolerance_deg of the maze axis aimed
+        # for (or within axis_exact_deg alone)
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
 
   - name: TurnedBack
     source: TurnBack
     dest: DriveSafe_ExitCrossing
     conditions:
       - name: turn_complete
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0}
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}

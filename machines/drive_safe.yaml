@@ -27,6 +27,13 @@ states:
       max_distance_m: 1.0        # minima farther than this are not walls of this corridor
       max_heading_deg: 30.0      # cap of the desired heading towards the middle
       slow_down: 0.5             # share of the speed kept at full ω
+    during:  # every tick between walls: how far odometry's yaw has drifted off the maze axes
+      - name: calibrate_heading
+        params:
+          gain: 0.05               # share of each new sample in the running average
+          max_heading_deg: 10.0    # only while nearly parallel to the walls
+          angle_tolerance_deg: 15.0
+          max_distance_m: 1.0
 
   - name: EnterCrossing
     description: >-
@@ -47,6 +54,8 @@ states:
       default_width_m: 1.0       # until a corridor width has been remembered
       max_heading_deg: 30.0
       slow_down: 0.5
+      axis_guard_deg: 12.0       # farther off the maze axis than this: turn back to it first
+      axis_gain: 2.0             # 1/s: ω = −axis_gain · (angle off the axis)
 
   - name: ExitCrossing
     description: >-
@@ -65,6 +74,8 @@ states:
       corner_max_deg: 80.0
       max_heading_deg: 30.0
       slow_down: 0.5
+      axis_guard_deg: 12.0
+      axis_gain: 2.0
 
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.

@@ -116,7 +116,7 @@ def test_bundled_machines_are_valid_and_drive_safe_is_included() -> None:
         "TimedOut",
     } <= names
     assert b.spec.drive_of(("DriveSafe", "ExitCrossing")) == 2
-    assert "drive_safe.yaml:81 Normal→Safety" in b.declared_transitions()
+    assert "drive_safe.yaml:92 Normal→Safety" in b.declared_transitions()
     assert set(b.transition_counts) == set(b.declared_transitions())
 
 
@@ -190,7 +190,7 @@ def test_wall_too_close_from_each_drive_safe_state_goes_to_safety_and_back(
     b.step(close)
     assert b.state == f"DriveSafe_{state}"  # back to the state Safety interrupted
     assert b.states_visited[-2:] == ["DriveSafe_Safety", f"DriveSafe_{state}"]
-    assert b.transition_counts[f"drive_safe.yaml:81 {state}→Safety"] == 1
+    assert b.transition_counts[f"drive_safe.yaml:92 {state}→Safety"] == 1
 
 
 def test_dead_end_turns_back(behaviour: Behaviour) -> None:

@@ -46,7 +46,8 @@ One `tick` is fired per laser scan. The rule (also in `pico_fsm/fsm/builder.py`)
 4. The first candidate whose `conditions` all hold and whose `unless` all fail fires; nothing
    else is tried that tick (at most one transition per tick). Its `before` actions run, then the
    exited states' `on_exit`, the entered states' `on_enter` (outer to inner), then its `after`
-   actions. Then the controller of the (new) active leaf state computes the command.
+   actions. Then the `during` actions of the (new) active leaf state and its ancestors run
+   (outermost first; e.g. Normal's `calibrate_heading`), and its controller computes the command.
 
 The runtime also records, for every state change, `memory.state_entered_t` (read by
 `time_in_state_over`) and the previous state (read by `came_from`, which sends Safety back to

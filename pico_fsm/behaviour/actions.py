@@ -8,7 +8,16 @@ from typing import Any
 
 import numpy as np
 
-from pico_fsm.behaviour.geometry import HALF_PI, minima_in, near_minima, opposite_pair, wall_feet
+from pico_fsm.behaviour.compass import axis_of, sample_drift, update_drift
+from pico_fsm.behaviour.controllers import TURN_TARGET_RAD
+from pico_fsm.behaviour.geometry import (
+    HALF_PI,
+    corridor_state,
+    minima_in,
+    near_minima,
+    opposite_pair,
+    wall_feet,
+)
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
 from pico_fsm.fsm.registry import action
@@ -160,8 +169,46 @@ def choose_direction(
 
 @action("start_turn")
 def start_turn(pico: Pico) -> None:
-    """Store the odometry yaw at the start of the turn (turn_in_place, turn_complete read it)."""
-    pico.memory.turn_start_yaw = _odometry(pico)[1]
+    """Store the odometry yaw at the start of the turn (turn_in_place, turn_complete read it),
+    and, with a heading reference, the maze axis the turn aims for."""
+    mem = pico.memory
+    mem.turn_start_yaw = yaw = _odometry(pico)[1]
+    mem.turn_target_axis = None
+    if mem.yaw_drift_rad is not None:
+        turn = TURN_TARGET_RAD.get(mem.turn_choice or "ahead", 0.0)
+        mem.turn_target_axis = axis_of(yaw, mem.yaw_drift_rad) + turn
+
+
+@action("calibrate_heading")
+def calibrate_heading(
+    pico: Pico,
+    gain: float = 0.05,
+    max_heading_deg: float = 10.0,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    width_tolerance: float = 0.25,
+    foot_span_deg: float = 10.0,
+) -> None:
+    """Measure odometry's yaw drift off the maze axes between two walls (a ``during`` action).
+
+    The wall pair is found as ``between_walls`` finds it; PICO's heading relative to it (within
+    ``max_heading_deg``: a steep view of the walls is less precise) gives one drift sample,
+    averaged with ``gain`` per tick (pico_fsm.behaviour.compass).
+    """
+    if pico.percept is None:
+        return
+    p = pico.percept
+    minima = near_minima(p.extrema.minima, max_distance_m)
+    feet = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg))
+    tol = math.radians(angle_tolerance_deg)
+    pair = opposite_pair(feet, tol, pico.memory.corridor_width_m, width_tolerance)
+    if pair is None:
+        return
+    _, _, heading = corridor_state(*pair)
+    if abs(heading) > math.radians(max_heading_deg):
+        return
+    sample = sample_drift(p.odometry.yaw, heading)
+    pico.memory.yaw_drift_rad = update_drift(pico.memory.yaw_drift_rad, sample, gain)
 
 
 @action("turn_back")

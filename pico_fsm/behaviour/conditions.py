@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turned_rad
+from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turn_target_error, turned_rad
 from pico_fsm.behaviour.geometry import (
     FOOT_TOLERANCE,
     near_minima,
@@ -142,13 +142,23 @@ def open_space(pico: Pico, pattern: str = "open_space") -> bool:
 
 
 @condition("turn_complete")
-def turn_complete(pico: Pico, min_fraction: float = 0.6, max_overshoot_deg: float = 30.0) -> bool:
+def turn_complete(
+    pico: Pico,
+    min_fraction: float = 0.6,
+    max_overshoot_deg: float = 30.0,
+    axis_tolerance_deg: float = 5.0,
+    axis_exact_deg: float = 2.0,
+) -> bool:
     """The minima are in the crossing's turn-complete regions for the chosen direction.
 
     Only once odometry says ``min_fraction`` of the turn is done (some views look the same before
     and after a turn); and always once the turn exceeds its target by ``max_overshoot_deg``, so a
     missed detection cannot spin PICO for ever. A crossing without rules for the choice ends the
     turn by odometry at its target.
+
+    With a heading reference (``calibrate_heading``) the turn also has to reach the maze axis it
+    aims for: within ``axis_tolerance_deg`` when the minima agree, within ``axis_exact_deg``
+    alone (the regions are wide — a turn they end 12° short sends PICO out on a slant).
     """
     choice = pico.memory.turn_choice
     target = abs(TURN_TARGET_RAD.get(choice or "ahead", 0.0))
@@ -159,10 +169,16 @@ def turn_complete(pico: Pico, min_fraction: float = 0.6, max_overshoot_deg: floa
         return True
     if turned < min_fraction * target:
         return False
+    to_axis = turn_target_error(pico)
+    if to_axis is not None:
+        if abs(to_axis) <= math.radians(axis_exact_deg):
+            return True
+        if abs(to_axis) > math.radians(axis_tolerance_deg):
+            return False
     patterns = pico.crossings
     crossing = pico.memory.crossing
     if patterns is None or not patterns.has_turn_rules(crossing, choice):
-        return turned >= target
+        return turned >= target or to_axis is not None
     return bool(
         patterns.turn_complete(pico.percept, crossing, choice, pico.memory.corridor_width_m)
     )

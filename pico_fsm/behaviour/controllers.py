@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 
+from pico_fsm.behaviour.compass import axis_error, error_to
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     closest,
@@ -87,6 +88,49 @@ def turned_rad(pico: Pico) -> float:
     return (diff + lead) % (2.0 * math.pi) - lead
 
 
+def off_axis_rad(pico: Pico) -> float | None:
+    """How far PICO is turned off the nearest maze axis, once the heading reference is known."""
+    drift = pico.memory.yaw_drift_rad
+    if drift is None or pico.percept is None:
+        return None
+    return axis_error(pico.percept.odometry.yaw, drift)
+
+
+def turn_target_error(pico: Pico) -> float | None:
+    """How far PICO still is from the maze axis the turn aims for (rad, + left of it)."""
+    mem = pico.memory
+    if mem.turn_target_axis is None or mem.yaw_drift_rad is None or pico.percept is None:
+        return None
+    return error_to(pico.percept.odometry.yaw, mem.yaw_drift_rad, mem.turn_target_axis)
+
+
+def hold_axis(
+    pico: Pico,
+    guard_deg: float,
+    axis_gain: float,
+    speed_mps: float,
+    max_angular_rps: float,
+    slow_down: float,
+) -> Twist | None:
+    """Turn back towards the maze axis when PICO is more than ``guard_deg`` off it (else None).
+
+    The crossing laws steer by minima that, in a wide crossing or a room, may be a far corner
+    seen at a slant: they can lead PICO on a diagonal. The heading reference bounds that.
+    """
+    err = off_axis_rad(pico)
+    if err is None or abs(err) <= math.radians(guard_deg):
+        return None
+    return drive(-axis_gain * err, speed_mps, max_angular_rps, slow_down)
+
+
+def straight_on(pico: Pico, axis_gain: float, speed_mps: float, max_angular_rps: float) -> Twist:
+    """No wall to steer by: straight on, along the maze axis when the reference is known."""
+    err = off_axis_rad(pico)
+    if err is None:
+        return Twist(linear_x=speed_mps)
+    return Twist(linear_x=speed_mps, angular_z=_clip(-axis_gain * err, max_angular_rps))
+
+
 def corner_pair(
     minima: tuple[Extremum, ...], corner_min_deg: float, corner_max_deg: float
 ) -> tuple[Extremum, Extremum] | None:
@@ -145,13 +189,19 @@ def enter_crossing(
     slow_down: float = 0.5,
     max_wall_factor: float = 0.75,
     foot_span_deg: float = 10.0,
+    axis_guard_deg: float = 12.0,
+    axis_gain: float = 2.0,
 ) -> Twist:
     """Enter Crossing: drive straight into the middle of the crossing (the seed's three cases).
 
     Wall ahead (a minimum near 0°): keep it at 0°. One side wall only (near ±90°): centre on it
     with the remembered corridor width (a wall foot within ``max_wall_factor`` × width).
-    Otherwise: centre between the two front corner minima.
+    Otherwise: centre between the two front corner minima. More than ``axis_guard_deg`` off the
+    maze axis (heading reference): turn back to it first (``hold_axis``).
     """
+    guarded = hold_axis(pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down)
+    if guarded is not None:
+        return guarded
     minima = _minima(pico, max_distance_m)
     front = nearest_to_angle(minima, 0.0, math.radians(front_window_deg))
     if front is not None:
@@ -176,7 +226,7 @@ def enter_crossing(
     else:
         corners = corner_pair(minima, corner_min_deg, corner_max_deg)
         if corners is None:
-            return Twist(linear_x=speed_mps)
+            return straight_on(pico, axis_gain, speed_mps, max_angular_rps)
         offset, heading = pair_state(*corners)
     return drive(
         steer(offset, heading, beta, gain, max_heading_deg), speed_mps, max_angular_rps, slow_down
@@ -201,6 +251,9 @@ def turn_in_place(
     if target == 0.0:
         return STOP
     remaining = abs(target) - turned_rad(pico)
+    to_axis = turn_target_error(pico)
+    if to_axis is not None and abs(to_axis) < math.radians(slow_within_deg):
+        remaining = -math.copysign(1.0, target) * to_axis  # the maze axis, not odometry's count
     ramp = max(0.0, remaining) / math.radians(slow_within_deg) if slow_within_deg > 0 else 1.0
     speed = max(min_angular_rps, min(angular_speed_rps, angular_speed_rps * ramp))
     return Twist(angular_z=math.copysign(speed, target))
@@ -220,12 +273,18 @@ def exit_crossing(
     max_heading_deg: float = 30.0,
     slow_down: float = 0.5,
     foot_span_deg: float = 10.0,
+    axis_guard_deg: float = 12.0,
+    axis_gain: float = 2.0,
 ) -> Twist:
     """Exit Crossing: drive straight out into the new path after the turn.
 
     Two front corner minima (near ±45°): centre between them. Else a wall minimum near −90° or
-    +90°: keep it there (heading only: the new path's width is unknown). Else straight on.
+    +90°: keep it there (heading only: the new path's width is unknown). Else straight on. More
+    than ``axis_guard_deg`` off the maze axis (heading reference): back to it first.
     """
+    guarded = hold_axis(pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down)
+    if guarded is not None:
+        return guarded
     minima = _minima(pico, max_distance_m)
     corners = corner_pair(minima, corner_min_deg, corner_max_deg)
     if corners is not None:
@@ -239,7 +298,7 @@ def exit_crossing(
     walls = [(m.angle - HALF_PI, m) for m in (left,) if m is not None]
     walls += [(m.angle + HALF_PI, m) for m in (right,) if m is not None]
     if not walls:
-        return Twist(linear_x=speed_mps)
+        return straight_on(pico, axis_gain, speed_mps, max_angular_rps)
     error, _ = min(walls, key=lambda e: abs(e[0]))  # the wall closest to square
     return drive(gain * error, speed_mps, max_angular_rps, slow_down)
 

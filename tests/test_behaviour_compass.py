@@ -1,0 +1,121 @@
+"""The heading reference: odometry's yaw drift measured between walls, used at crossings."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+from test_behaviour_scene import corridor_walls, crossing_walls, percept_at
+
+from pico_fsm.behaviour import actions as a
+from pico_fsm.behaviour import compass
+from pico_fsm.behaviour import conditions as c
+from pico_fsm.behaviour import controllers as ctl
+from pico_fsm.behaviour.crossings import CrossingPatterns
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.messages import Pose
+from pico_fsm.paths import MACHINES_DIR
+
+DEG = math.radians
+
+
+def test_off_quarter_and_axis_error_wrap_at_every_quarter() -> None:
+    for axis in (0.0, 0.5 * math.pi, math.pi, -0.5 * math.pi, 2.0 * math.pi):
+        assert compass.off_quarter(axis + DEG(7.0)) == pytest.approx(DEG(7.0))
+        assert compass.off_quarter(axis - DEG(44.0)) == pytest.approx(DEG(-44.0))
+    assert compass.axis_error(DEG(93.0), DEG(2.0)) == pytest.approx(DEG(1.0))
+    assert compass.axis_of(DEG(100.0), DEG(2.0)) == pytest.approx(0.5 * math.pi)
+    assert compass.error_to(DEG(-178.0), DEG(1.0), math.pi) == pytest.approx(DEG(1.0))
+
+
+def test_drift_average_takes_the_first_sample_and_wraps_across_45_degrees() -> None:
+    assert compass.update_drift(None, DEG(3.0), 0.1) == pytest.approx(DEG(3.0))
+    assert compass.update_drift(DEG(3.0), DEG(5.0), 0.5) == pytest.approx(DEG(4.0))
+    # 44° and -44° are 2° apart on the quarter circle, not 88°
+    assert compass.update_drift(DEG(44.0), DEG(-44.0), 0.5) == pytest.approx(DEG(45.0))
+
+
+def drifted(percept, drift_deg: float):
+    o = percept.odometry
+    return dataclasses.replace(percept, odometry=Pose(o.x, o.y, o.yaw + DEG(drift_deg)))
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 4.0, -6.0])
+def test_calibrate_heading_measures_the_drift_between_walls(yaw_deg: float) -> None:
+    p = percept_at(corridor_walls(1.0), 0.0, 0.1, DEG(yaw_deg), noise_sigma_m=0.01)
+    pico = Pico(percept=drifted(p, 3.0))
+    a.calibrate_heading(pico)
+    assert pico.memory.yaw_drift_rad == pytest.approx(DEG(3.0), abs=DEG(1.0))
+
+
+def test_calibrate_heading_ignores_steep_views_and_crossings() -> None:
+    steep = Pico(percept=percept_at(corridor_walls(1.0), 0.0, 0.0, DEG(20.0)))
+    a.calibrate_heading(steep)
+    assert steep.memory.yaw_drift_rad is None
+    crossing = Pico(percept=percept_at(crossing_walls({"left", "right"}, 1.0), 0.0, 0.0, 0.0))
+    a.calibrate_heading(crossing)
+    assert crossing.memory.yaw_drift_rad is None
+
+
+def test_start_turn_aims_at_the_maze_axis_not_the_crooked_start() -> None:
+    pico = Pico(percept=percept_at(crossing_walls({"left", "right"}, 1.0), 0.0, 0.0, DEG(8.0)))
+    pico.memory.turn_choice, pico.memory.yaw_drift_rad = "left", DEG(2.0)
+    a.start_turn(pico)
+    assert pico.memory.turn_target_axis == pytest.approx(0.5 * math.pi)
+    pico.memory.yaw_drift_rad = None
+    a.start_turn(pico)
+    assert pico.memory.turn_target_axis is None
+
+
+@pytest.fixture(scope="module")
+def patterns() -> CrossingPatterns:
+    return CrossingPatterns.load(MACHINES_DIR / "crossings.yaml")
+
+
+def turned_at_t(patterns: CrossingPatterns, yaw_deg: float, reference: bool) -> Pico:
+    walls = crossing_walls({"left", "right"}, 1.0)
+    pico = Pico(percept=percept_at(walls, 0.0, 0.0, DEG(yaw_deg), 0.01), crossings=patterns)
+    pico.memory.turn_choice, pico.memory.crossing = "left", "t_crossing"
+    pico.memory.turn_start_yaw, pico.memory.corridor_width_m = 0.0, 1.0
+    if reference:
+        pico.memory.yaw_drift_rad, pico.memory.turn_target_axis = 0.0, 0.5 * math.pi
+    return pico
+
+
+def test_turn_complete_with_a_reference_waits_for_the_maze_axis(
+    patterns: CrossingPatterns,
+) -> None:
+    # 80°: the minima are already in the seed's regions, 10° short of the axis
+    assert c.turn_complete(turned_at_t(patterns, 80.0, reference=False))
+    assert not c.turn_complete(turned_at_t(patterns, 80.0, reference=True))
+    assert c.turn_complete(turned_at_t(patterns, 87.0, reference=True))
+    assert c.turn_complete(turned_at_t(patterns, 91.0, reference=True))
+
+
+def test_turn_in_place_slows_down_towards_the_maze_axis() -> None:
+    walls = crossing_walls({"left", "right"}, 1.0)
+    pico = Pico(percept=percept_at(walls, 0.0, 0.0, DEG(75.0)))
+    pico.memory.turn_choice, pico.memory.turn_start_yaw = "left", DEG(-20.0)  # odometry: 95°
+    fast = ctl.turn_in_place(pico).angular_z
+    pico.memory.yaw_drift_rad, pico.memory.turn_target_axis = 0.0, 0.5 * math.pi
+    slow = ctl.turn_in_place(pico).angular_z
+    assert slow > 0.0 and fast == pytest.approx(0.25)  # odometry thinks it overshot
+    assert slow == pytest.approx(0.8 * 15.0 / 25.0)  # 15° to go of the 25° slow-down
+
+
+@pytest.mark.parametrize("controller", [ctl.enter_crossing, ctl.exit_crossing])
+def test_crossing_controllers_turn_back_to_the_axis_when_far_off_it(controller) -> None:
+    walls = crossing_walls({"left", "right", "ahead"}, 1.2)
+    pico = Pico(percept=percept_at(walls, -0.3, 0.0, DEG(20.0)))
+    pico.memory.corridor_width_m = 1.2
+    pico.memory.yaw_drift_rad = 0.0
+    assert controller(pico).angular_z < 0.0  # 20° left of the axis: turn right
+    assert ctl.hold_axis(pico, 25.0, 2.0, 0.2, 0.8, 0.5) is None  # within the guard: the law
+
+
+def test_straight_on_holds_the_axis_once_known() -> None:
+    pico = Pico(percept=percept_at(corridor_walls(40.0), 0.0, 0.0, DEG(5.0)))
+    assert ctl.straight_on(pico, 2.0, 0.2, 0.8).angular_z == 0.0
+    pico.memory.yaw_drift_rad = 0.0
+    assert ctl.straight_on(pico, 2.0, 0.2, 0.8).angular_z == pytest.approx(-2.0 * DEG(5.0))
