@@ -1,7 +1,8 @@
 """A small part of issue 6's acceptance (tools/maze_acceptance.py) in CI: whole mazes, noise on.
 
 The two corridor-challenge mazes and two small generated mazes (one with loops), seed 0: PICO
-leaves each through its exit without touching a wall. The full table: tools/maze_acceptance.py.
+leaves each through its exit without touching a wall; replaying the solution of corridor_left
+drives close to the shortest way out. The full table: tools/maze_acceptance.py.
 """
 
 from __future__ import annotations
@@ -56,3 +57,36 @@ def test_totals_count_exits_and_collisions() -> None:
     assert tot["mean_exploration_ratio"] == 2.0
     assert not tot["passed"]
     assert parse_seeds("0-2") == [0, 1, 2] and parse_seeds("1,4") == [1, 4]
+
+
+def test_replaying_the_solution_drives_close_to_the_shortest_way_out() -> None:
+    row = run_one(MazeSpec("corridor_left"), seed=0, max_time_s=300.0, sets=(), replay=True)
+    assert row["solved"] and row["error"] is None, row
+    assert row["replay_error"] is None, row
+    assert row["replay_solved"], row
+    assert row["replay_collisions"] == 0, row
+    assert 0.9 <= row["replay_ratio"] <= 1.3, row
+    assert row["replay_distance_m"] <= row["distance_m"], row  # no exploration this time
+
+
+def test_totals_count_replays_and_their_collisions_fail_the_target() -> None:
+    def row(replay_ratio: float | None, replay_collisions: int | None) -> dict:
+        replayed = replay_collisions is not None
+        return {
+            "solved": True,
+            "exploration_ratio": 1.5,
+            "collisions": 0,
+            "replay_solved": replay_ratio is not None if replayed else None,
+            "replay_ratio": replay_ratio,
+            "replay_collisions": replay_collisions,
+        }
+
+    clean = totals([row(1.0, 0), row(1.2, 0), row(None, None)])
+    assert (clean["replay_runs"], clean["replay_solved"], clean["replay_collisions"]) == (2, 2, 0)
+    assert clean["mean_replay_ratio"] == 1.1
+    assert clean["passed"]
+    touching = totals([row(1.0, 2), row(None, 0)])  # the second replay did not get out
+    assert (touching["replay_runs"], touching["replay_solved"]) == (2, 1)
+    assert touching["mean_replay_ratio"] == 1.0 and touching["replay_collisions"] == 2
+    assert not touching["passed"]
+    assert "replay_runs" not in totals([row(None, None)])  # no replay data, no replay totals

@@ -6,11 +6,15 @@ drawn deterministically from ``--pick-seed``; each run for every seed of ``--see
 >= 95% exit and zero collisions over all runs.
 
     .venv/bin/python tools/maze_acceptance.py [--jobs 2] [--json] [--seeds 0-2] [--max-time S]
-                                              [--only NAME...] [--set KEY=VALUE]...
+                                              [--only NAME...] [--set KEY=VALUE]... [--replay]
 
 Prints one row per run (maze, seed, solved, reason, sim time, distance, shortest path,
 exploration ratio = distance / shortest, collisions) and the totals; exit code 0 when the
 target is met, 1 otherwise.
+
+``--replay``: each run that exited is followed by a second episode on the same maze and seed
+that drives its final map again, no exploration (target ratio about 1.0–1.2); the rows and the
+totals gain the replay columns, and the target also asks for zero collisions in the replays.
 """
 
 from __future__ import annotations
@@ -31,8 +35,8 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 from gen_maze import generate_maze  # noqa: E402
 
-from pico_fsm.config import parse_override  # noqa: E402
-from pico_fsm.run import Session, run_episode  # noqa: E402
+from pico_fsm.config import Override, parse_override  # noqa: E402
+from pico_fsm.run import Episode, Session, run_episode  # noqa: E402
 from pico_fsm.sim.maze import Maze, load_maze  # noqa: E402
 
 BUNDLED = ("emc2013", "corridor_left", "corridor_right")
@@ -83,14 +87,67 @@ def pick_mazes(pick_seed: int = 0) -> list[MazeSpec]:
     return specs
 
 
-def run_one(spec: MazeSpec, seed: int, max_time_s: float | None, sets: tuple[str, ...]) -> dict:
-    """One episode's row of the table."""
+# The replay columns of a row that was not replayed (no --replay, or the run did not exit).
+NOT_REPLAYED: dict[str, Any] = {
+    "replay_solved": None,
+    "replay_distance_m": None,
+    "replay_ratio": None,
+    "replay_collisions": None,
+    "replay_error": None,
+}
+
+
+def run_one(
+    spec: MazeSpec,
+    seed: int,
+    max_time_s: float | None,
+    sets: tuple[str, ...],
+    replay: bool = False,
+) -> dict:
+    """One episode's row of the table; with ``replay``, an exited run also drives its solution."""
     overrides = [parse_override(s) for s in (*SENSORS_ON, *sets)]
     try:
         session = Session.build(spec.build(), seed=seed, overrides=overrides)
         ep = run_episode(session, max_time_s=max_time_s)
     except Exception as exc:  # one broken run must not lose the table (nor the worker pool)
-        return _failed_row(spec, seed, f"{type(exc).__name__}: {exc}")
+        return _failed_row(spec, seed, _describe(exc))
+    row = _episode_row(spec, seed, ep, _loops(session))
+    if replay and ep.solved:
+        row.update(replay_columns(spec, seed, overrides, ep.final_map, max_time_s))
+    return row
+
+
+def replay_columns(
+    spec: MazeSpec,
+    seed: int,
+    overrides: list[Override],
+    final_map: list[list[int]],
+    max_time_s: float | None,
+) -> dict[str, Any]:
+    """Drive the stored solution (an exploration's ``final_map``) on the same maze and seed."""
+    try:
+        session = Session.build(spec.build(), seed=seed, overrides=overrides, replay=final_map)
+        ep = run_episode(session, max_time_s=max_time_s)
+    except Exception as exc:  # a broken replay must not lose its exploration's row
+        return {**NOT_REPLAYED, "replay_solved": False, "replay_error": _describe(exc)}
+    return {
+        "replay_solved": ep.solved,
+        "replay_distance_m": round(ep.distance_m, 2),
+        "replay_ratio": _round2(ep.exploration_ratio),  # the replay's distance / shortest path
+        "replay_collisions": len(ep.collisions),
+        "replay_error": ep.error,
+    }
+
+
+def _describe(exc: Exception) -> str:
+    return f"{type(exc).__name__}: {exc}"
+
+
+def _round2(value: float | None) -> float | None:
+    return None if value is None else round(value, 2)
+
+
+def _episode_row(spec: MazeSpec, seed: int, ep: Episode, loops_closed: int) -> dict:
     return {
         "maze": spec.name,
         "seed": seed,
@@ -99,14 +156,13 @@ def run_one(spec: MazeSpec, seed: int, max_time_s: float | None, sets: tuple[str
         "sim_time_s": round(ep.sim_time_s, 2),
         "wall_time_s": round(ep.wall_time_s, 2),
         "distance_m": round(ep.distance_m, 2),
-        "shortest_path_m": None if ep.shortest_path_m is None else round(ep.shortest_path_m, 2),
-        "exploration_ratio": None
-        if ep.exploration_ratio is None
-        else round(ep.exploration_ratio, 2),
+        "shortest_path_m": _round2(ep.shortest_path_m),
+        "exploration_ratio": _round2(ep.exploration_ratio),
         "collisions": len(ep.collisions),
         "crossings": len(ep.crossings),
-        "loops_closed": _loops(session),
+        "loops_closed": loops_closed,
         "error": ep.error,
+        **NOT_REPLAYED,
     }
 
 
@@ -125,6 +181,7 @@ def _failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
         "crossings": 0,
         "loops_closed": 0,
         "error": error,
+        **NOT_REPLAYED,
     }
 
 
@@ -137,11 +194,24 @@ def _progress(row: dict) -> dict:
     # One line per finished run on stderr: a full acceptance takes minutes.
     print(
         f"  {row['maze']} seed {row['seed']}: {row['reason']} at {row['sim_time_s']} s,"
-        f" {row['collisions']} collisions ({row['wall_time_s']} s wall)",
+        f" {row['collisions']} collisions ({row['wall_time_s']} s wall){_replay_note(row)}",
         file=sys.stderr,
         flush=True,
     )
     return row
+
+
+def _replay_note(row: dict) -> str:
+    if row.get("replay_solved") is None:
+        return ""
+    if row.get("replay_error"):
+        return f"; replay {row['replay_error']}"
+    verdict = "exit" if row["replay_solved"] else "NOT out"
+    return f"; replay {verdict}, ratio {row['replay_ratio']}, {row['replay_collisions']} collisions"
+
+
+def was_replayed(row: dict) -> bool:
+    return row.get("replay_solved") is not None
 
 
 def totals(rows: list[dict]) -> dict[str, Any]:
@@ -150,15 +220,34 @@ def totals(rows: list[dict]) -> dict[str, Any]:
     ratios = [r["exploration_ratio"] for r in rows if r["solved"] and r["exploration_ratio"]]
     collisions = sum(r["collisions"] for r in rows)
     rate = solved / n if n else 0.0
-    return {
+    tot: dict[str, Any] = {
         "runs": n,
         "solved": solved,
         "exit_rate": round(rate, 4),
         "collisions": collisions,
         "runs_with_collisions": sum(1 for r in rows if r["collisions"]),
-        "mean_exploration_ratio": round(float(np.mean(ratios)), 3) if ratios else None,
-        "passed": rate >= TARGET_EXIT and collisions == 0,
+        "mean_exploration_ratio": _mean(ratios),
     }
+    replayed = [r for r in rows if was_replayed(r)]
+    if replayed:
+        tot.update(replay_totals(replayed))
+    tot["passed"] = rate >= TARGET_EXIT and collisions == 0 and not tot.get("replay_collisions")
+    return tot
+
+
+def replay_totals(replayed: list[dict]) -> dict[str, Any]:
+    """The replay part of the totals, over the rows that were replayed."""
+    ratios = [r["replay_ratio"] for r in replayed if r["replay_solved"] and r["replay_ratio"]]
+    return {
+        "replay_runs": len(replayed),
+        "replay_solved": sum(1 for r in replayed if r["replay_solved"]),
+        "mean_replay_ratio": _mean(ratios),
+        "replay_collisions": sum(r["replay_collisions"] or 0 for r in replayed),
+    }
+
+
+def _mean(values: list[float]) -> float | None:
+    return round(float(np.mean(values)), 3) if values else None
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -170,11 +259,14 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def print_table(rows: list[dict], tot: dict[str, Any]) -> None:
+REPLAY_HEAD = f" {'r_out':>5} {'r_dist':>7} {'r_ratio':>7} {'r_coll':>6}"
+
+
+def print_table(rows: list[dict], tot: dict[str, Any], replay: bool = False) -> None:
     head = (
         f"{'maze':<34} {'seed':>4} {'solved':>6} {'reason':<9} {'sim_s':>7} {'dist_m':>7}"
         f" {'short_m':>7} {'ratio':>6} {'coll':>4}"
-    )
+    ) + (REPLAY_HEAD if replay else "")
     print(head)
     print("-" * len(head))
     for r in rows:
@@ -183,14 +275,42 @@ def print_table(rows: list[dict], tot: dict[str, Any]) -> None:
         print(
             f"{r['maze']:<34} {r['seed']:>4} {('yes' if r['solved'] else 'NO'):>6}"
             f" {r['reason']:<9} {r['sim_time_s']:>7.1f} {r['distance_m']:>7.1f} {short:>7}"
-            f" {ratio:>6} {r['collisions']:>4}"
+            f" {ratio:>6} {r['collisions']:>4}" + (replay_cells(r) if replay else "")
         )
     print("-" * len(head))
     print(
         f"solved {tot['solved']}/{tot['runs']} ({100 * tot['exit_rate']:.1f}%, target"
         f" {100 * TARGET_EXIT:.0f}%), collisions {tot['collisions']} in"
         f" {tot['runs_with_collisions']} runs, mean exploration ratio"
-        f" {tot['mean_exploration_ratio']} — {'PASS' if tot['passed'] else 'FAIL'}"
+        f" {tot['mean_exploration_ratio']}{_replay_summary(tot)}"
+        f" — {'PASS' if tot['passed'] else 'FAIL'}"
+    )
+    for r in rows:  # a replay error does not fit in a column
+        if r.get("replay_error"):
+            print(f"replay of {r['maze']} seed {r['seed']}: {r['replay_error']}")
+
+
+def replay_cells(row: dict) -> str:
+    """The replay columns of one table row; dashes when the run was not replayed."""
+    if not was_replayed(row):
+        return f" {'-':>5} {'-':>7} {'-':>7} {'-':>6}"
+    out = "yes" if row["replay_solved"] else "NO"
+    dist = _cell(row["replay_distance_m"], "{:.1f}")
+    ratio = _cell(row["replay_ratio"], "{:.2f}")
+    coll = _cell(row["replay_collisions"], "{}")
+    return f" {out:>5} {dist:>7} {ratio:>7} {coll:>6}"
+
+
+def _cell(value: Any, fmt: str) -> str:
+    return "-" if value is None else fmt.format(value)
+
+
+def _replay_summary(tot: dict[str, Any]) -> str:
+    if "replay_runs" not in tot:
+        return ""
+    return (
+        f"; replays out {tot['replay_solved']}/{tot['replay_runs']}, mean replay ratio"
+        f" {tot['mean_replay_ratio']}, replay collisions {tot['replay_collisions']}"
     )
 
 
@@ -205,12 +325,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--pick-seed", type=int, default=0, help="which 20 generated mazes")
     ap.add_argument("--only", nargs="*", default=None, help="maze names (or prefixes) to run")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument(
+        "--replay", action="store_true", help="also drive each exited run's solution again"
+    )
     args = ap.parse_args(argv)
     specs = pick_mazes(args.pick_seed)
     if args.only:
         specs = [s for s in specs if any(s.name.startswith(o) for o in args.only)]
     jobs = [(s, seed) for s in specs for seed in parse_seeds(args.seeds)]
-    call = (args.max_time, tuple(args.sets))
+    call = (args.max_time, tuple(args.sets), args.replay)
     if args.jobs > 1:
         with ProcessPoolExecutor(args.jobs) as pool:
             futures = [pool.submit(run_one, s, seed, *call) for s, seed in jobs]
@@ -221,7 +344,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps({"runs": rows, "totals": tot}, indent=1))
     else:
-        print_table(rows, tot)
+        print_table(rows, tot, replay=args.replay)
     return 0 if tot["passed"] else 1
 
 
