@@ -98,7 +98,8 @@ class Episode:
     transitions_fired: dict[str, int] = field(default_factory=dict)
     stage_ms_per_tick: dict[str, float] = field(default_factory=dict)
     ticks: int = 0
-    shortest_path_m: float | None = None  # the maze's graph distance from spawn to exit
+    shortest_path_m: float | None = None  # the maze's graph distance: corridor middles, m
+    geodesic_path_m: float | None = None  # the tightest way out with PICO's body, m
     error: str | None = None
     trajectory: list[TickRecord] = field(default_factory=list, repr=False)
 
@@ -108,7 +109,7 @@ class Episode:
 
     @property
     def exploration_ratio(self) -> float | None:
-        """Distance driven over the shortest way out (1.0: no detour at all)."""
+        """Distance driven over the maze's graph distance to the exit (1.0: no detour at all)."""
         if not self.shortest_path_m or not math.isfinite(self.shortest_path_m):
             return None
         return self.distance_m / self.shortest_path_m
@@ -134,6 +135,7 @@ class Episode:
             "seed": self.seed,
             "shortest_path_m": _rounded(self.shortest_path_m),
             "exploration_ratio": _rounded(self.exploration_ratio),
+            "geodesic_path_m": _rounded(self.geodesic_path_m),
             "ticks": self.ticks,
             "ms_per_tick": round(1000 * self.wall_time_s / self.ticks, 4) if self.ticks else None,
             "stage_ms_per_tick": self.stage_ms_per_tick,
@@ -270,7 +272,7 @@ def run_episode(
     mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
     ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
     ep.states_visited = list(behaviour.states_visited)
-    ep.shortest_path_m = shortest_way_out(session.maze, world.config.robot.radius_m)
+    ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
     n = max(ep.ticks, 1)
     ep.stage_ms_per_tick = {k: round(1000 * v / n, 4) for k, v in stage.items()}
@@ -281,11 +283,16 @@ def _rounded(value: float | None, digits: int = 4) -> float | None:
     return None if value is None or not math.isfinite(value) else round(value, digits)
 
 
-def shortest_way_out(maze: Maze, clearance_m: float) -> float:
-    """The maze's shortest path from the spawn to the exit, keeping PICO's body off the walls."""
-    from pico_fsm.sim.occupancy import shortest_path_length
+def ways_out(maze: Maze, clearance_m: float) -> tuple[float, float]:
+    """(graph distance, geodesic) from the spawn to the exit, m: along the corridors' middles,
+    and the tightest way that keeps PICO's body off the walls (a lower bound)."""
+    from pico_fsm.sim.occupancy import centreline_path_length, shortest_path_length
 
-    return shortest_path_length(maze, (maze.spawn.x, maze.spawn.y), clearance_m)
+    start = (maze.spawn.x, maze.spawn.y)
+    return (
+        centreline_path_length(maze, start, clearance_m),
+        shortest_path_length(maze, start, clearance_m),
+    )
 
 
 def _record(t: float, pose: Pose, behaviour: Any, twist: Twist, percept: Percept) -> TickRecord:

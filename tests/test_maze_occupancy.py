@@ -9,7 +9,13 @@ import pytest
 
 from pico_fsm.messages import Pose
 from pico_fsm.sim.maze import Maze, Rect
-from pico_fsm.sim.occupancy import dilate, grid_to_rects, rasterize, shortest_path_length
+from pico_fsm.sim.occupancy import (
+    centreline_path_length,
+    dilate,
+    grid_to_rects,
+    rasterize,
+    shortest_path_length,
+)
 from pico_fsm.sim.textgrid import maze_from_grid
 
 
@@ -75,6 +81,26 @@ def test_shortest_path_follows_the_corridor_to_the_exit() -> None:
     length = shortest_path_length(maze, (0.5, 0.5), 0.2)
     # right 3 m to the middle of the last cell, then down 0.5 m into the exit disc, corner cut
     assert 3.0 < length < 3.6
+
+
+ZIGZAG = """\
+o---o---o---o
+| >     |   |
+o---o   o   o
+|       |   |
+o   o---o   o
+|           |
+o---o---o   o
+"""
+
+
+def test_graph_distance_runs_through_the_crossing_centres() -> None:
+    maze = maze_from_grid(ZIGZAG, 1.0, 0.1)
+    start = (maze.spawn.x, maze.spawn.y)
+    # right 1, down 1, left 1, down 1, right 2 (centre to centre), down 0.5 to the exit disc
+    assert centreline_path_length(maze, start, 0.2) == pytest.approx(6.5, abs=0.15)
+    assert shortest_path_length(maze, start, 0.2) < 5.0  # the tight way cuts every corner
+    assert math.isinf(centreline_path_length(maze, start, 0.5))  # wider than the corridors
 
 
 def test_clearance_wider_than_the_corridor_blocks_the_path() -> None:

@@ -8,9 +8,10 @@ drawn deterministically from ``--pick-seed``; each run for every seed of ``--see
     .venv/bin/python tools/maze_acceptance.py [--jobs 2] [--json] [--seeds 0-2] [--max-time S]
                                               [--only NAME...] [--set KEY=VALUE]... [--replay]
 
-Prints one row per run (maze, seed, solved, reason, sim time, distance, shortest path,
-exploration ratio = distance / shortest, collisions) and the totals; exit code 0 when the
-target is met, 1 otherwise.
+Prints one row per run (maze, seed, solved, reason, sim time, distance, shortest path — the
+maze's graph distance from spawn to exit, along the corridors' middles —, exploration ratio =
+distance / shortest, collisions) and the totals; exit code 0 when the target is met, 1
+otherwise. The JSON rows also hold ``geodesic_path_m``, the tightest way out for PICO's body.
 
 ``--replay``: each run that exited is followed by a second episode on the same maze and seed
 that drives its final map again, no exploration (target ratio about 1.0–1.2); the rows and the
@@ -158,6 +159,7 @@ def _episode_row(spec: MazeSpec, seed: int, ep: Episode, loops_closed: int) -> d
         "distance_m": round(ep.distance_m, 2),
         "shortest_path_m": _round2(ep.shortest_path_m),
         "exploration_ratio": _round2(ep.exploration_ratio),
+        "geodesic_path_m": _round2(ep.geodesic_path_m),
         "collisions": len(ep.collisions),
         "crossings": len(ep.crossings),
         "loops_closed": loops_closed,
@@ -177,6 +179,7 @@ def _failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
         "distance_m": 0.0,
         "shortest_path_m": None,
         "exploration_ratio": None,
+        "geodesic_path_m": None,
         "collisions": 0,
         "crossings": 0,
         "loops_closed": 0,

@@ -182,14 +182,19 @@ def components(mask: np.ndarray) -> list[np.ndarray]:
 
 
 _SQRT2 = math.sqrt(2.0)
+_AXIS_STEPS = ((0, 1, 1.0), (1, 0, 1.0), (0, -1, 1.0), (-1, 0, 1.0))
 _NEIGHBOURS_8 = tuple(
     (dy, dx, _SQRT2 if dx and dy else 1.0) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx or dy
 )
 
 
-def geodesic(passable: np.ndarray, start: tuple[int, int], goal: np.ndarray) -> float:
+def geodesic(
+    passable: np.ndarray, start: tuple[int, int], goal: np.ndarray, manhattan: bool = False
+) -> float:
     """Length in cells of the shortest 8-connected path from ``start`` to any goal cell
-    (Dijkstra, diagonals √2; a diagonal step may not cut a blocked corner). inf if none."""
+    (Dijkstra, diagonals √2; a diagonal step may not cut a blocked corner), or 4-connected with
+    ``manhattan`` (steps along the axes only). inf if none."""
+    neighbours = _AXIS_STEPS if manhattan else _NEIGHBOURS_8
     ok = np.asarray(passable, dtype=bool)
     ny, nx = ok.shape
     dist = np.full(ok.shape, np.inf)
@@ -201,7 +206,7 @@ def geodesic(passable: np.ndarray, start: tuple[int, int], goal: np.ndarray) -> 
             continue
         if goal[iy, ix]:
             return d
-        for dy, dx, step in _NEIGHBOURS_8:
+        for dy, dx, step in neighbours:
             y, x = iy + dy, ix + dx
             if not (0 <= y < ny and 0 <= x < nx) or not ok[y, x]:
                 continue
@@ -226,12 +231,16 @@ def _search_extent(
 
 
 def shortest_path_length(
-    maze: Maze, start_xy: tuple[float, float], clearance_m: float, resolution: float = 0.05
+    maze: Maze,
+    start_xy: tuple[float, float],
+    clearance_m: float,
+    resolution: float = 0.05,
+    manhattan: bool = False,
 ) -> float:
     """Geodesic distance (m) from ``start_xy`` to the way out: any exit disc, or outside the wall
     bounds when the maze has no exit discs. Paths keep ``clearance_m`` from every wall (free
     cells eroded by the robot's clearance); the start cell itself is always allowed. inf when
-    the way out cannot be reached."""
+    the way out cannot be reached. ``manhattan``: along the axes only (see :func:`geodesic`)."""
     if maze.is_out(*start_xy):
         return 0.0
     margin = 2 * resolution + clearance_m
@@ -251,7 +260,40 @@ def shortest_path_length(
     start = raster.cell_of(*start_xy)
     passable = ~blocked
     passable[start] = True
-    return geodesic(passable, start, goal) * resolution
+    return geodesic(passable, start, goal, manhattan) * resolution
+
+
+def centreline_path_length(
+    maze: Maze,
+    start_xy: tuple[float, float],
+    min_clearance_m: float,
+    resolution: float = 0.05,
+    precision_m: float = 0.01,
+) -> float:
+    """The maze's graph distance (m) from ``start_xy`` to the way out: along the corridors'
+    middles from crossing centre to crossing centre, as PICO drives (it turns on the spot).
+
+    The way that keeps as far from the walls as its narrowest passage allows, measured along
+    the axes (maze corridors are axis-aligned; a staircase round an inner corner is as long as
+    the two half-legs through the crossing's centre): bisection on the clearance of
+    :func:`shortest_path_length` (``manhattan``) from ``min_clearance_m`` up to the largest that
+    still reaches the way out, within ``precision_m``. Corridors wider than the narrowest still
+    let the way run off their middle a little. inf when ``min_clearance_m`` already cannot pass.
+    """
+    lo = min_clearance_m
+    best = shortest_path_length(maze, start_xy, lo, resolution, manhattan=True)
+    if math.isinf(best):
+        return best
+    xmin, ymin, xmax, ymax = maze.bounds
+    hi = lo + 0.5 * max(xmax - xmin, ymax - ymin)
+    while hi - lo > precision_m:
+        mid = 0.5 * (lo + hi)
+        length = shortest_path_length(maze, start_xy, mid, resolution, manhattan=True)
+        if math.isinf(length):
+            hi = mid
+        else:
+            lo, best = mid, length
+    return best
 
 
 # --- reading directions and openings off a grid -----------------------------------------------
