@@ -94,6 +94,7 @@ class Episode:
     min_clearance_m: float = math.inf
     crossings: list[dict[str, Any]] = field(default_factory=list)
     final_map: list[list[int]] = field(default_factory=list)
+    final_map_poses: list[list[float] | None] = field(default_factory=list)  # [x, y, frame]
     states_visited: list[str] = field(default_factory=list)
     transitions_fired: dict[str, int] = field(default_factory=dict)
     stage_ms_per_tick: dict[str, float] = field(default_factory=dict)
@@ -130,6 +131,7 @@ class Episode:
             else None,
             "crossings": self.crossings,
             "final_map": self.final_map,
+            "final_map_poses": self.final_map_poses,
             "states_visited": self.states_visited,
             "transitions_fired": self.transitions_fired,
             "seed": self.seed,
@@ -168,6 +170,7 @@ class Session:
         machines_dir: Path = MACHINES_DIR,
         behaviour_factory: Callable[..., Any] | None = None,
         replay: list[list[int]] | None = None,
+        replay_poses: list | None = None,
     ) -> Session:
         from pico_fsm.fsm.runtime import Behaviour
         from pico_fsm.perception.params import load_perception_params
@@ -188,7 +191,7 @@ class Session:
         if replay is not None:  # drive the stored solution instead of exploring
             from pico_fsm.behaviour.mapper import ReplayPlan
 
-            extra["mapper_factory"] = lambda: ReplayPlan(replay)
+            extra["mapper_factory"] = lambda: ReplayPlan(replay, replay_poses)
         behaviour = factory(machines_dir=Path(machines_dir), overrides=overrides, rng=rng, **extra)
         return cls(maze, seed, world, pipeline, behaviour, params)
 
@@ -271,12 +274,21 @@ def run_episode(
     ep.crossings = list(behaviour.crossings_log)
     mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
     ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
+    ep.final_map_poses = _poses_of(mapper)
     ep.states_visited = list(behaviour.states_visited)
     ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
     n = max(ep.ticks, 1)
     ep.stage_ms_per_tick = {k: round(1000 * v / n, 4) for k, v in stage.items()}
     return ep
+
+
+def _poses_of(mapper: Any) -> list[list[float] | None]:
+    """The Mapper's node poses, rounded for the summary (a replay plan has none of its own)."""
+    poses = getattr(mapper, "poses", None)
+    if poses is None:
+        return []
+    return [None if p is None else [round(p[0], 3), round(p[1], 3), int(p[2])] for p in poses()]
 
 
 def _rounded(value: float | None, digits: int = 4) -> float | None:

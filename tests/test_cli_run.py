@@ -52,6 +52,10 @@ def test_corridor_challenge_run_exits_by_the_first_exit_and_writes_its_files(
     assert summary["collisions"] == []
     assert summary["crossings"] and summary["crossings"][0]["choice"] == "left"
     assert all(len(node) == 4 for node in summary["final_map"])
+    # where each node is, for --replay: [x, y, heading in quarter turns] per node
+    assert len(summary["final_map_poses"]) == len(summary["final_map"])
+    assert all(p is None or len(p) == 3 for p in summary["final_map_poses"])
+    assert 0.0 < summary["geodesic_path_m"] <= summary["shortest_path_m"]
     for name in ("summary.json", "ticks.csv", "trajectory.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert json.loads((tmp_path / "summary.json").read_text())["seed"] == 0

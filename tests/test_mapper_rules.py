@@ -304,6 +304,37 @@ def test_replay_takes_the_solution_branch_of_each_node() -> None:
         plan.choose()
 
 
+HALF_PI = np.pi / 2
+# The start corridor heading north (frame 1), then a right corner at (0, 2) left eastwards:
+# rewritten as if arriving back from the east, i.e. heading west (frame 2).
+CORNER_MAP = [[3, 0, 2, 0], [3, 0, 0, 2]]
+CORNER_POSES = [[0.0, 0.0, 1], [0.0, 2.0, 2]]
+
+
+def test_positioned_replay_leaves_each_node_by_the_same_absolute_way() -> None:
+    plan = ReplayPlan(CORNER_MAP, CORNER_POSES)
+    plan.arrive([3, 0, 1, 1], (0.05, 1.0), heading_rad=HALF_PI)  # a crossing exploring missed
+    assert plan.choose() == "ahead" and not plan.done
+    plan.turned("ahead")
+    plan.arrive([3, 1, 0, 0], (0.1, 2.1), heading_rad=HALF_PI)  # the corner, within 0.5 m
+    assert plan.choose() == "right" and plan.done  # east, from heading north
+    plan.reset()
+    plan.arrive([3, 0, 1, 1], (0.0, 2.0), heading_rad=-HALF_PI)  # same node, heading south
+    assert plan.choose() == "left"  # still east
+
+
+def test_positioned_replay_errors_where_it_cannot_go_on() -> None:
+    plan = ReplayPlan(CORNER_MAP, CORNER_POSES)
+    plan.arrive([3, 1, 0, 0], (3.0, 3.0), heading_rad=0.0)  # not a stored node, no way ahead
+    with pytest.raises(ReplayError, match="not in the stored solution"):
+        plan.choose()
+    plan.arrive([3, 0, 0, 1], (0.0, 2.0), heading_rad=HALF_PI)  # the node, but east is a wall
+    with pytest.raises(ReplayError, match="should open right"):
+        plan.choose()
+    with pytest.raises(ValueError, match="2 nodes"):
+        ReplayPlan(CORNER_MAP, CORNER_POSES[:1])
+
+
 def test_replay_mismatch_is_an_error() -> None:
     plan = ReplayPlan([[3, 0, 2, 0], [3, 0, 0, 2]])
     with pytest.raises(ReplayError, match="right"):

@@ -105,6 +105,8 @@ def walk(
             at, heading = nxt, (entered + 2) % 4
         result.crossings.append(at)
         if plan is not None:
+            # a positioned plan finds its node by where PICO is (odometry) and its heading
+            plan.arrive(maze.code(at, heading), odometry(maze.pos[at]), heading * math.pi / 2)
             direction = plan.choose(openings=maze.openings(at, heading))
         else:
             assert mapper is not None
@@ -326,3 +328,14 @@ def test_replay_plan_stands_in_for_the_mapper() -> None:
     assert replay.solved and replay.dead_ends == 0
     assert replay.crossings == [n for n, _, _ in solution(maze)]
     assert plan.done and plan.nodes == mapper.nodes
+
+
+@pytest.mark.parametrize("maze_fn", [tree_maze, loop_maze, double_loop_maze])
+def test_positioned_replay_drives_the_solution_by_where_the_nodes_are(maze_fn) -> None:  # type: ignore[no-untyped-def]
+    maze = maze_fn()
+    mapper = Mapper("right_first", loop_tolerance_m=0.5)
+    assert walk(maze, mapper, seed=4, drift_sigma_m=0.03, yaw=True).solved
+    plain = walk(maze, plan=ReplayPlan(mapper.nodes))
+    positioned = walk(maze, plan=ReplayPlan(mapper.nodes, mapper.poses()), seed=5)
+    assert positioned.solved and positioned.dead_ends == 0
+    assert positioned.turns == plain.turns

@@ -114,7 +114,7 @@ def run_one(
         return _failed_row(spec, seed, _describe(exc))
     row = _episode_row(spec, seed, ep, _loops(session))
     if replay and ep.solved:
-        row.update(replay_columns(spec, seed, overrides, ep.final_map, max_time_s))
+        row.update(replay_columns(spec, seed, overrides, ep, max_time_s))
     return row
 
 
@@ -122,12 +122,19 @@ def replay_columns(
     spec: MazeSpec,
     seed: int,
     overrides: list[Override],
-    final_map: list[list[int]],
+    explored: Episode,
     max_time_s: float | None,
 ) -> dict[str, Any]:
-    """Drive the stored solution (an exploration's ``final_map``) on the same maze and seed."""
+    """Drive the stored solution (an exploration's ``final_map`` and its node poses) on the same
+    maze and seed, as ``pico-fsm run --replay summary.json`` does."""
     try:
-        session = Session.build(spec.build(), seed=seed, overrides=overrides, replay=final_map)
+        session = Session.build(
+            spec.build(),
+            seed=seed,
+            overrides=overrides,
+            replay=explored.final_map,
+            replay_poses=explored.final_map_poses,
+        )
         ep = run_episode(session, max_time_s=max_time_s)
     except Exception as exc:  # a broken replay must not lose its exploration's row
         return {**NOT_REPLAYED, "replay_solved": False, "replay_error": _describe(exc)}

@@ -181,6 +181,15 @@ class Mapper:
     def positions(self) -> list[XY | None]:
         return [n.position for n in self._nodes]
 
+    def poses(self) -> list[list[float] | None]:
+        """Per node ``[x, y, frame]``: its odometry position and the heading (quarter turns) its
+        code is written for — ``final_map_poses`` in the run summary, for a replay that finds
+        the nodes by where they are. None for a node without a position."""
+        return [
+            None if n.position is None else [n.position[0], n.position[1], n.frame]
+            for n in self._nodes
+        ]
+
     # -- events ----------------------------------------------------------------------------
 
     def arrive(
@@ -424,6 +433,13 @@ class ReplayStep:
     openings: frozenset[str]  # the openings the node had (besides the one arrived from)
 
 
+def _taken_slot(code: Sequence[int]) -> int:
+    """The slot of the branch a final-map node's solution leaves by (in the node's frame)."""
+    if code[0] == CURRENT:
+        return 0  # rewritten after the turn: the branch taken is 'current'
+    return next(s for s in (1, 2, 3) if code[s] == OPEN)
+
+
 def _replay_step(i: int, code: Sequence[int]) -> ReplayStep | None:
     if len(code) != 4 or any(not isinstance(v, int) or not 0 <= v <= 4 for v in code):
         raise ValueError(f"final_map node {i}: expected 4 codes 0..4, got {code!r}")
@@ -434,13 +450,9 @@ def _replay_step(i: int, code: Sequence[int]) -> ReplayStep | None:
     came = [s for s in (1, 2, 3) if code[s] == CAME_FROM]
     if len(came) != 1:
         raise ValueError(f"final_map node {i}: {list(code)} has no single came-from (2) branch")
-    if code[0] == CURRENT:
-        target = 0  # rewritten after the turn: the branch taken is 'current'
-    else:
-        ones = [s for s in (1, 2, 3) if code[s] == OPEN]
-        if len(ones) != 1:
-            raise ValueError(f"final_map node {i}: {list(code)} has no single solution branch")
-        target = ones[0]
+    if code[0] != CURRENT and [code[s] for s in (1, 2, 3)].count(OPEN) != 1:
+        raise ValueError(f"final_map node {i}: {list(code)} has no single solution branch")
+    target = _taken_slot(code)
     c = came[0]
     openings = frozenset(SLOTS[(s - c) % 4] for s in range(4) if code[s] != WALL and s != c)
     return ReplayStep(SLOTS[(target - c) % 4], openings)
@@ -452,13 +464,27 @@ class ReplayPlan:
     ``choose(openings)`` at each crossing gives the next direction. A ReplayPlan can also stand
     in for the Mapper (``arrive`` / ``choose`` / ``turned`` / ``dead_end`` / ``nodes``), so the
     runtime can swap one for the other: then ``choose`` is the same until the next ``arrive``.
+
+    With ``poses`` (``Mapper.poses()``, the summary's ``final_map_poses``) and the position and
+    heading passed to ``arrive``, a crossing is matched to the node stored within
+    ``loop_tolerance_m`` of it, and PICO leaves it by the same absolute direction the solution
+    took; a crossing with no node there is one exploring drove through uncounted (it went on
+    ahead). Exploring and replaying then need not see exactly the same crossings — a crossing
+    missed once, or a detour exploring made, does not throw the sequence out.
     """
 
-    def __init__(self, final_map: Iterable[Sequence[int]]) -> None:
+    def __init__(
+        self,
+        final_map: Iterable[Sequence[int]],
+        poses: Sequence[Sequence[float] | None] | None = None,
+        loop_tolerance_m: float = 0.5,
+    ) -> None:
         codes = [list(code) for code in final_map]
         steps = [_replay_step(i, code) for i, code in enumerate(codes)]
         self.final_map = codes
         self.steps: list[ReplayStep] = [s for s in steps if s is not None]
+        self.loop_tolerance_m = float(loop_tolerance_m)
+        self._by_position = _positioned_steps(codes, steps, poses) if poses is not None else None
         # A start corridor whose ahead was a dead end was left through its back.
         turned_round = bool(codes) and steps[0] is None and codes[0][2] == DEAD_END
         self.start_direction = "back" if turned_round else "ahead"
@@ -468,6 +494,8 @@ class ReplayPlan:
     def reset(self, start_xy: XY | None = None, start_yaw_rad: float | None = None) -> None:
         self._next = 0
         self._arrived: frozenset[str] | None = None  # openings of the crossing arrived at
+        self._arrived_at: tuple[XY, int] | None = None  # where, and heading (quarter turns)
+        self._used: set[int] = set()  # positioned steps already driven
         self._current: ReplayStep | None = None
 
     @property
@@ -494,6 +522,10 @@ class ReplayPlan:
     ) -> None:
         arrival = check_code(code)
         self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
+        self._arrived_at = None
+        if position_xy is not None and heading_rad is not None:
+            xy = (float(position_xy[0]), float(position_xy[1]))
+            self._arrived_at = (xy, heading_index(heading_rad))
         self._current = None
 
     def choose(
@@ -507,16 +539,50 @@ class ReplayPlan:
         Same call as :meth:`Mapper.choose` (strategy and prefer are ignored: the plan decides)."""
         if self._current is not None:
             return self._current.direction
+        seen = set(openings) if openings is not None else self._arrived
+        if self._by_position is not None and self._arrived_at is not None:
+            return self._choose_by_position(seen)
         if self.done:
             raise ReplayError(f"replay: more crossings than the {len(self.steps)} stored")
         step = self.steps[self._next]
-        seen = set(openings) if openings is not None else self._arrived
         if seen is not None and step.direction not in seen:
             raise ReplayError(
                 f"replay: crossing {self._next + 1} should open {step.direction},"
                 f" but the openings are {sorted(seen)}"
             )
         self._next += 1
+        if self._arrived is not None:
+            self._current = step
+        return step.direction
+
+    def _choose_by_position(self, seen: set[str] | frozenset[str] | None) -> str:
+        assert self._by_position is not None and self._arrived_at is not None
+        xy, heading = self._arrived_at
+        near = [
+            (math.dist(xy, p.xy), i)
+            for i, p in enumerate(self._by_position)
+            if i not in self._used and math.dist(xy, p.xy) <= self.loop_tolerance_m
+        ]
+        if not near:
+            if seen is not None and "ahead" not in seen:
+                raise ReplayError(
+                    f"replay: a crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m is not in the stored"
+                    f" solution and does not go on ahead (openings {sorted(seen)})"
+                )
+            log.debug("replay: crossing at %s not in the solution; straight on", xy)
+            return self._take(ReplayStep("ahead", frozenset()))
+        _, i = min(near)
+        self._used.add(i)
+        self._next = len(self._used)
+        direction = SLOTS[(self._by_position[i].taken - heading - 2) % 4]
+        if seen is not None and direction not in seen:
+            raise ReplayError(
+                f"replay: the crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m should open {direction},"
+                f" but the openings are {sorted(seen)}"
+            )
+        return self._take(ReplayStep(direction, self._by_position[i].step.openings))
+
+    def _take(self, step: ReplayStep) -> str:
         if self._arrived is not None:
             self._current = step
         return step.direction
@@ -531,8 +597,35 @@ class ReplayPlan:
         raise ReplayError("replay: met a dead end; the stored solution is not for this maze")
 
 
+@dataclass(frozen=True)
+class _PositionedStep:
+    xy: XY
+    taken: int  # the absolute direction (quarter turns) the solution left by
+    step: ReplayStep
+
+
+def _positioned_steps(
+    codes: list[list[int]],
+    steps: list[ReplayStep | None],
+    poses: Sequence[Sequence[float] | None],
+) -> list[_PositionedStep]:
+    if len(poses) != len(codes):
+        raise ValueError(f"final_map_poses has {len(poses)} entries for {len(codes)} nodes")
+    out = []
+    for i, (code, step, pose) in enumerate(zip(codes, steps, poses, strict=True)):
+        if step is None or pose is None:
+            continue
+        if len(pose) != 3:
+            raise ValueError(f"final_map_poses entry {i}: expected [x, y, frame], got {pose!r}")
+        x, y, frame = pose
+        taken = absolute(int(frame), _taken_slot(code))
+        out.append(_PositionedStep((float(x), float(y)), taken, step))
+    return out
+
+
 def replay_from_summary(path: str | Path) -> ReplayPlan:
-    """A ReplayPlan from a ``pico-fsm run --json`` summary file (its ``final_map``)."""
+    """A ReplayPlan from a ``pico-fsm run --json`` summary file (its ``final_map``, and its
+    ``final_map_poses`` when it has them)."""
     p = Path(path)
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
@@ -543,6 +636,6 @@ def replay_from_summary(path: str | Path) -> ReplayPlan:
     if not isinstance(data, dict) or not isinstance(data.get("final_map"), list):
         raise InputError(str(p), "expected a run summary with a 'final_map' list")
     try:
-        return ReplayPlan(data["final_map"])
+        return ReplayPlan(data["final_map"], data.get("final_map_poses"))
     except (TypeError, ValueError) as exc:
         raise InputError(str(p), str(exc)) from None

@@ -75,8 +75,10 @@ def run(args: argparse.Namespace) -> int:
 
     overrides = overrides_of(args)
     maze = load_maze(args.maze)
-    replay = _load_replay(args.replay) if args.replay else None
-    session = Session.build(maze, seed=args.seed, overrides=overrides, replay=replay)
+    replay, poses = _load_replay(args.replay) if args.replay else (None, None)
+    session = Session.build(
+        maze, seed=args.seed, overrides=overrides, replay=replay, replay_poses=poses
+    )
     out = args.out or Path("runs") / time.strftime("%Y%m%d-%H%M%S")
     progress = None if args.json or not sys.stderr.isatty() else _progress_line
     pictures = Pictures.start(args, session, out, overrides)
@@ -122,7 +124,8 @@ def _progress_line(t: float, state: str, crossings: int) -> None:
     print(f"\r  t={t:7.1f} s  {state:<28} crossings={crossings}", end="", file=sys.stderr)
 
 
-def _load_replay(path: Path) -> list[list[int]]:
+def _load_replay(path: Path) -> tuple[list[list[int]], list | None]:
+    """The summary's ``final_map`` and, when it has them, its ``final_map_poses``."""
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -134,13 +137,14 @@ def _load_replay(path: Path) -> list[list[int]]:
         isinstance(n, list) and len(n) == 4 and all(isinstance(v, int) for v in n) for n in nodes
     ):
         raise InputError(Location(str(path)), "has no 'final_map' list of 4-int nodes to replay")
+    poses = data.get("final_map_poses")
     from pico_fsm.behaviour.mapper import ReplayPlan
 
     try:
-        ReplayPlan(nodes)
-    except ValueError as exc:
+        ReplayPlan(nodes, poses)
+    except (TypeError, ValueError) as exc:
         raise InputError(Location(str(path)), f"cannot replay its final_map: {exc}") from None
-    return nodes
+    return nodes, poses
 
 
 def write_outputs(maze: Any, episode: Any, summary: dict, out: Path) -> dict[str, Path]:
