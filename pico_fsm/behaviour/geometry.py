@@ -254,8 +254,11 @@ def safety_ranges(
     candidates = np.flatnonzero((averaged - lowest > corner_margin_m) & (lowest < near_m))
     if candidates.size == 0:
         return averaged
-    padded = np.pad(values, half, constant_values=np.inf)
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)[candidates]
+    # The candidates' windows by index (cheaper than padding the whole scan each tick); beyond
+    # either end of the scan a window reads inf, as if padded.
+    index = candidates[:, None] + np.arange(-half, half + 1)
+    inside = (index >= 0) & (index < values.size)
+    windows = np.where(inside, values[np.clip(index, 0, values.size - 1)], np.inf)
     median = np.partition(windows, half, axis=1)[:, half]
     out = averaged.copy()
     nearer = averaged[candidates] - median > corner_margin_m
