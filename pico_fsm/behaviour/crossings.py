@@ -29,6 +29,7 @@ serves 0.8 m and 1.2 m corridors; until one is known, ``defaults.corridor_width_
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -68,15 +69,20 @@ class Rule:
     within: float | None = field(default=None, metadata={"min": 0.0})  # × width, for blocked
     fraction: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
 
-    @property
+    # Cached: the matcher reads every rule every tick.
+    @functools.cached_property
     def kind(self) -> str:
         return next(k for k in RULE_KINDS if getattr(self, k) is not None)
 
-    @property
+    @functools.cached_property
     def region_deg(self) -> tuple[float, float]:
         region = getattr(self, self.kind)
         assert region is not None
         return region
+
+    @functools.cached_property
+    def region_rad(self) -> tuple[float, float]:
+        return math.radians(self.region_deg[0]), math.radians(self.region_deg[1])
 
 
 @dataclass(frozen=True)
@@ -204,7 +210,7 @@ class CrossingPatterns:
     def holds(self, rule: Rule, percept: Percept, width_m: float) -> bool:
         """Whether one rule holds on this percept, distances scaled by ``width_m``."""
         d = self.spec.defaults
-        lo, hi = (math.radians(a) for a in rule.region_deg)
+        lo, hi = rule.region_rad
         kind = rule.kind
         if kind in ("minimum", "no_minimum"):
             dlo, dhi = rule.distance if rule.distance is not None else d.minimum_distance

@@ -185,15 +185,17 @@ def desired_heading(offset_m: float, beta_per_m: float, max_heading_rad: float) 
     return max(-max_heading_rad, min(max_heading_rad, math.asin(bp / math.sqrt(1.0 + bp * bp))))
 
 
-def sector_mask(angles: np.ndarray, lo_rad: float, hi_rad: float) -> np.ndarray:
-    return (angles >= lo_rad) & (angles <= hi_rad)
+def sector(angles: np.ndarray, lo_rad: float, hi_rad: float) -> slice:
+    """The beams with lo <= angle <= hi, as a slice of the (ascending, as a scan's) angles."""
+    start = int(np.searchsorted(angles, lo_rad, side="left"))
+    return slice(start, max(start, int(np.searchsorted(angles, hi_rad, side="right"))))
 
 
 def fraction_beyond(
     ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
 ) -> float:
     """The fraction of the beams in [lo, hi] whose averaged range exceeds ``distance_m``."""
-    values = ranges[sector_mask(angles, lo_rad, hi_rad)]
+    values = ranges[sector(angles, lo_rad, hi_rad)]
     return float(np.count_nonzero(values > distance_m)) / values.size if values.size else 0.0
 
 
@@ -201,7 +203,7 @@ def fraction_within(
     ranges: np.ndarray, angles: np.ndarray, lo_rad: float, hi_rad: float, distance_m: float
 ) -> float:
     """The fraction of the beams in [lo, hi] whose averaged range is at most ``distance_m``."""
-    values = ranges[sector_mask(angles, lo_rad, hi_rad)]
+    values = ranges[sector(angles, lo_rad, hi_rad)]
     return float(np.count_nonzero(values <= distance_m)) / values.size if values.size else 0.0
 
 
