@@ -325,7 +325,10 @@ def test_positioned_replay_leaves_each_node_by_the_same_absolute_way() -> None:
 
 def test_positioned_replay_errors_where_it_cannot_go_on() -> None:
     plan = ReplayPlan(CORNER_MAP, CORNER_POSES)
-    plan.arrive([3, 1, 0, 0], (3.0, 3.0), heading_rad=0.0)  # not a stored node, no way ahead
+    plan.arrive([3, 1, 0, 0], (3.0, 3.0), heading_rad=0.0)  # not a stored node: a bend
+    assert plan.choose() == "right" and not plan.done
+    plan.turned("right")
+    plan.arrive([3, 1, 0, 1], (3.0, 3.0), heading_rad=0.0)  # not stored, and a real choice
     with pytest.raises(ReplayError, match="not in the stored solution"):
         plan.choose()
     plan.arrive([3, 0, 0, 1], (0.0, 2.0), heading_rad=HALF_PI)  # the node, but east is a wall
@@ -333,6 +336,13 @@ def test_positioned_replay_errors_where_it_cannot_go_on() -> None:
         plan.choose()
     with pytest.raises(ValueError, match="2 nodes"):
         ReplayPlan(CORNER_MAP, CORNER_POSES[:1])
+
+
+def test_a_start_node_without_a_way_in_is_not_a_replay_stop() -> None:
+    # Loops closed round the start can leave its back rewritten: PICO starts there anyway.
+    assert ReplayPlan([[3, 4, 0, 4], [3, 0, 0, 2]]).remaining == 1
+    with pytest.raises(ValueError, match="node 1"):
+        ReplayPlan([[3, 0, 2, 0], [3, 4, 0, 4]])
 
 
 def test_replay_mismatch_is_an_error() -> None:

@@ -448,6 +448,10 @@ def _replay_step(i: int, code: Sequence[int]) -> ReplayStep | None:
     if code[1] == WALL and code[3] == WALL and code[2] != WALL:
         return None  # the start corridor: not a crossing PICO will stop at
     came = [s for s in (1, 2, 3) if code[s] == CAME_FROM]
+    if i == 0 and not came and OPEN not in code[1:]:
+        # The start node with neither a way it came by nor an open one (rewritten while loops
+        # were closed round it): PICO starts there, never arrives at it: nothing to replay.
+        return None
     if len(came) != 1:
         raise ValueError(f"final_map node {i}: {list(code)} has no single came-from (2) branch")
     if code[0] != CURRENT and [code[s] for s in (1, 2, 3)].count(OPEN) != 1:
@@ -564,13 +568,7 @@ class ReplayPlan:
             if i not in self._used and math.dist(xy, p.xy) <= self.loop_tolerance_m
         ]
         if not near:
-            if seen is not None and "ahead" not in seen:
-                raise ReplayError(
-                    f"replay: a crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m is not in the stored"
-                    f" solution and does not go on ahead (openings {sorted(seen)})"
-                )
-            log.debug("replay: crossing at %s not in the solution; straight on", xy)
-            return self._take(ReplayStep("ahead", frozenset()))
+            return self._take(ReplayStep(_way_on(xy, seen), frozenset()))
         _, i = min(near)
         self._used.add(i)
         self._next = len(self._used)
@@ -595,6 +593,22 @@ class ReplayPlan:
 
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
         raise ReplayError("replay: met a dead end; the stored solution is not for this maze")
+
+
+def _way_on(xy: XY, seen: set[str] | frozenset[str] | None) -> str:
+    """At a crossing the stored solution does not list: straight on, as exploring went when it
+    drove through uncounted, or round a bend, where there is no other way on."""
+    ways_on = sorted(set(seen) - {"back"}) if seen is not None else ["ahead"]
+    if "ahead" in ways_on:
+        log.debug("replay: crossing at %s not in the solution; straight on", xy)
+        return "ahead"
+    if len(ways_on) == 1:
+        log.debug("replay: bend at %s not in the solution; %s", xy, ways_on[0])
+        return ways_on[0]
+    raise ReplayError(
+        f"replay: a crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m is not in the stored solution and"
+        f" has no single way on (openings {sorted(seen or ())})"
+    )
 
 
 @dataclass(frozen=True)
