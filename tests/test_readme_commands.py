@@ -46,3 +46,30 @@ def test_readme_example_runs(line: str, tmp_path: Path, monkeypatch, capsys) -> 
         assert code == 0, f"{line} exited {code}"
     if "-o" in argv:
         assert (tmp_path / argv[argv.index("-o") + 1]).stat().st_size > 0
+
+
+def test_readme_explore_then_replay_runs_in_order(tmp_path: Path, monkeypatch, capsys) -> None:
+    block = README.split("Run in order by the test\nsuite:", 1)[1]
+    code = re.search(r"```sh\n(.*?)```", block, re.S)
+    assert code, "the README's explore-then-replay block is missing"
+    lines = [ln.strip() for ln in code.group(1).splitlines() if ln.startswith("pico-fsm ")]
+    assert len(lines) == 2 and "--replay" in lines[1]
+    monkeypatch.chdir(tmp_path)
+    for line in lines:
+        argv = [str(ROOT / a) if a.startswith("mazes/") else a for a in shlex.split(line)[1:]]
+        assert main(argv) == 0, line
+    capsys.readouterr()
+    replayed = json.loads((tmp_path / "runs/left-replay/summary.json").read_text())
+    explored = json.loads((tmp_path / "runs/left/summary.json").read_text())
+    assert replayed["solved"] and replayed["distance_m"] < explored["distance_m"]
+
+
+def test_readme_acceptance_command_is_the_tool_and_its_flags() -> None:
+    import sys
+
+    sys.path.insert(0, str(ROOT / "tools"))
+    from maze_acceptance import main as acceptance
+
+    assert "tools/maze_acceptance.py --jobs 2 --seeds 0-2 --replay" in README
+    # the same flags on the smallest part of the set (the full table takes minutes)
+    assert acceptance(["--seeds", "0", "--replay", "--only", "corridor_right"]) == 0
