@@ -15,8 +15,7 @@ from pico_fsm.behaviour.geometry import (
     corridor_state,
     minima_in,
     near_minima,
-    opposite_pair,
-    wall_feet,
+    wall_pair,
 )
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
@@ -48,15 +47,15 @@ def remember_width(
     if pico.percept is None:
         return
     p = pico.percept
-    minima = near_minima(p.extrema.minima, max_distance_m)
-    feet = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg))
-    tol = math.radians(angle_tolerance_deg)
-    pair = opposite_pair(feet, tol, pico.memory.corridor_width_m, width_tolerance)
+    width = pico.memory.corridor_width_m
+    pair = wall_pair(p, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg)
     if pair is not None:
         pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
         return
-    if pico.memory.corridor_width_m is not None:
+    if width is not None:
         return
+    minima = near_minima(p.extrema.minima, max_distance_m)
+    tol = math.radians(angle_tolerance_deg)
     lo, hi = HALF_PI - tol, HALF_PI + math.radians(side_window_deg)
     sides = [minima_in(minima, lo, hi), minima_in(minima, -hi, -lo)]
     ends = [min(side, key=lambda m: abs(abs(m.angle) - HALF_PI)) for side in sides if side]
@@ -198,10 +197,8 @@ def calibrate_heading(
     if pico.percept is None:
         return
     p = pico.percept
-    minima = near_minima(p.extrema.minima, max_distance_m)
-    feet = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg))
-    tol = math.radians(angle_tolerance_deg)
-    pair = opposite_pair(feet, tol, pico.memory.corridor_width_m, width_tolerance)
+    width = pico.memory.corridor_width_m
+    pair = wall_pair(p, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg)
     if pair is None:
         return
     _, _, heading = corridor_state(*pair)

@@ -9,15 +9,7 @@ from __future__ import annotations
 import math
 
 from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turn_target_error, turned_rad
-from pico_fsm.behaviour.geometry import (
-    FOOT_TOLERANCE,
-    near_minima,
-    nearest_obstacle,
-    opposite_pair,
-    safety_ranges,
-    wall_feet,
-    wrap_angle,
-)
+from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, wall_pair, wrap_angle
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import condition
 
@@ -33,12 +25,11 @@ def _between(
 ) -> bool:
     if pico.percept is None:
         return False
-    p = pico.percept
-    minima = near_minima(p.extrema.minima, max_distance_m)
-    minima = wall_feet(minima, p.ranges, p.angles, math.radians(foot_span_deg), FOOT_TOLERANCE)
-    tol = math.radians(angle_tolerance_deg)
     width = pico.memory.corridor_width_m
-    return opposite_pair(minima, tol, width, width_tolerance) is not None
+    pair = wall_pair(
+        pico.percept, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg
+    )
+    return pair is not None
 
 
 @condition("between_walls")

@@ -27,10 +27,10 @@ from pico_fsm.behaviour.geometry import (
     nearest_obstacle,
     nearest_to_angle,
     one_wall_state,
-    opposite_pair,
     pair_state,
     safety_ranges,
     wall_feet,
+    wall_pair,
     wrap_angle,
 )
 from pico_fsm.behaviour.model import Pico
@@ -161,9 +161,14 @@ def follow_corridor(
     follows; without a wall pair PICO drives straight on, slowly. The pair is chosen as in
     ``between_walls`` (same tolerances).
     """
-    minima = _feet(pico, _minima(pico, max_distance_m), foot_span_deg)
-    tol = math.radians(angle_tolerance_deg)
-    pair = opposite_pair(minima, tol, pico.memory.corridor_width_m, width_tolerance)
+    width = pico.memory.corridor_width_m
+    pair = (
+        None
+        if pico.percept is None
+        else wall_pair(
+            pico.percept, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg
+        )
+    )
     if pair is None:
         return Twist(linear_x=0.5 * speed_mps)
     _, offset, heading = corridor_state(*pair)

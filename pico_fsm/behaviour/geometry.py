@@ -19,7 +19,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from pico_fsm.messages import Extremum
+from pico_fsm.messages import Extremum, Percept
 from pico_fsm.perception.extrema import sliding_min
 
 HALF_PI = 0.5 * math.pi
@@ -140,6 +140,40 @@ def wall_feet(
 ) -> tuple[Extremum, ...]:
     """The minima that are feet of straight walls (see :func:`is_wall_foot`)."""
     return tuple(m for m in minima if is_wall_foot(m, ranges, angles, span_rad, tolerance))
+
+
+# The wall pair of the latest percept, by its parameters: Normal's guards, its controller and
+# its during-action all ask for the same pair every tick.
+class _PairMemo:
+    def __init__(self) -> None:
+        self.percept: Percept | None = None
+        self.pairs: dict[tuple[float | None, ...], tuple[Extremum, Extremum] | None] = {}
+
+
+_PAIR_MEMO = _PairMemo()
+
+
+def wall_pair(
+    percept: Percept,
+    angle_tolerance_deg: float,
+    max_distance_m: float,
+    width_m: float | None,
+    width_tolerance: float,
+    foot_span_deg: float,
+) -> tuple[Extremum, Extremum] | None:
+    """The seed's "between walls" pair: the feet of two straight walls within
+    ``max_distance_m``, one left and one right, 180° ± ``angle_tolerance_deg`` apart (spanning
+    the remembered ``width_m`` within ``width_tolerance``, see :func:`opposite_pair`)."""
+    key = (angle_tolerance_deg, max_distance_m, width_m, width_tolerance, foot_span_deg)
+    if _PAIR_MEMO.percept is not percept:
+        _PAIR_MEMO.percept, _PAIR_MEMO.pairs = percept, {}
+    pairs = _PAIR_MEMO.pairs
+    if key not in pairs:
+        minima = near_minima(percept.extrema.minima, max_distance_m)
+        feet = wall_feet(minima, percept.ranges, percept.angles, math.radians(foot_span_deg))
+        tol = math.radians(angle_tolerance_deg)
+        pairs[key] = opposite_pair(feet, tol, width_m, width_tolerance)
+    return pairs[key]
 
 
 def corridor_state(left: Extremum, right: Extremum) -> tuple[float, float, float]:
