@@ -28,7 +28,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pico-fsm", description="A simulated PICO robot solving mazes, behaviour in YAML."
     )
-    parser.add_argument("-v", "--verbose", action="count", default=0, help="-v info, -vv debug")
+    parser.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="-v info, -vv pico_fsm's debug log (fired transitions), -vvv every library's too",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in _command_names():
         module = importlib.import_module(f"pico_fsm.commands.{name}")
@@ -45,9 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # argparse: usage errors are bad input
         return 2 if exc.code not in (0, None) else 0
     logging.basicConfig(
-        level=[logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)],
+        level=[logging.WARNING, logging.INFO, logging.INFO, logging.DEBUG][min(args.verbose, 3)],
         format="%(levelname)s %(name)s: %(message)s",
     )
+    if args.verbose == 2:
+        logging.getLogger("pico_fsm").setLevel(logging.DEBUG)
+    if args.verbose < 3:  # transitions logs every guard and callback it runs, every tick
+        logging.getLogger("transitions").setLevel(logging.WARNING)
     if not getattr(args, "_run", None):
         parser.print_help()
         return 2

@@ -161,3 +161,12 @@ def test_replay_of_a_summary_without_a_solution_is_bad_input(tmp_path, capsys) -
     bad.write_text(json.dumps({"final_map": [[3, 0, 0, 0], [3, 0, 0, 0]]}))
     assert main(["run", str(CORRIDOR), "--replay", str(bad)]) == 2
     assert "cannot replay" in capsys.readouterr().err
+
+
+def test_debug_log_shows_fired_transitions_in_short_lines(tmp_path, caplog) -> None:
+    code = main(["-vv", "run", str(CORRIDOR), "--max-time", "20", "--out", str(tmp_path)])
+    assert code == 1  # not out yet at 20 s
+    messages = [r.getMessage() for r in caplog.records]
+    assert any("Normal --tick--> DriveSafe_EnterCrossing" in m for m in messages)
+    assert not [r for r in caplog.records if r.name.startswith("transitions")]  # needs -vvv
+    assert max(len(m) for m in messages) < 400  # no scans printed

@@ -31,7 +31,7 @@ class Memory:
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
 
 
-@dataclass
+@dataclass(repr=False)
 class Pico:
     """The transitions model. ``state`` is set by the machine."""
 
@@ -46,3 +46,7 @@ class Pico:
     @property
     def t(self) -> float:
         return self.percept.t if self.percept is not None else 0.0
+
+    def __repr__(self) -> str:
+        # Short: the transitions library puts the model into its log lines (whole scans else).
+        return f"Pico(state={self.state!r}, t={self.t:.3f})"
