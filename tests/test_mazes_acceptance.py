@@ -59,13 +59,22 @@ def test_totals_count_exits_and_collisions() -> None:
     assert parse_seeds("0-2") == [0, 1, 2] and parse_seeds("1,4") == [1, 4]
 
 
-def test_replaying_the_solution_drives_close_to_the_shortest_way_out() -> None:
-    row = run_one(MazeSpec("corridor_left"), seed=0, max_time_s=300.0, sets=(), replay=True)
+# corridor_left: exploring takes the first (wrong) exit branch first; its replay drives the
+# graph distance. The loop maze: the solution is the tree path exploring found (its loops'
+# closing passages count as dead ends), 1.68 × the graph distance, not the shortest way.
+REPLAYED = [(SMALL[0], 1.1), (SMALL[3], 1.8)]
+
+
+@pytest.mark.parametrize(("spec", "max_ratio"), REPLAYED, ids=[s.name for s, _ in REPLAYED])
+def test_replaying_the_solution_drives_it_without_exploring(
+    spec: MazeSpec, max_ratio: float
+) -> None:
+    row = run_one(spec, seed=0, max_time_s=300.0, sets=(), replay=True)
     assert row["solved"] and row["error"] is None, row
     assert row["replay_error"] is None, row
     assert row["replay_solved"], row
     assert row["replay_collisions"] == 0, row
-    assert 0.9 <= row["replay_ratio"] <= 1.3, row
+    assert 0.9 <= row["replay_ratio"] <= max_ratio, row
     assert row["replay_distance_m"] <= row["distance_m"], row  # no exploration this time
 
 
