@@ -13,8 +13,9 @@
 #   free: [lo, hi]        >= fraction of the sector's beams read beyond `beyond` × width (an opening)
 #   blocked: [lo, hi]     >= fraction read within `within` × width (a wall)
 # The crossing TYPE is told by free/blocked sectors (the corner minima of a side opening sit at
-# ±135°, the edge of view, in the middle of a crossing); the MOMENTS — at the centre, turn
-# complete — by the minima, which move fast and precisely.
+# ±135°, the edge of view, in the middle of a crossing); the MOMENTS — at the centre (`centre`,
+# or `centre_or`: a second rule list, either suffices), turn complete — by the minima, which
+# move fast and precisely.
 #
 # Geometry in the middle of a crossing of width w (what the rules below encode):
 #   wall ahead: its foot is a minimum at 0° and w/2; a wall alongside: at ±90° and w/2;
@@ -134,6 +135,10 @@ patterns:
       - blocked: [-110, -70]
     centre:  # the far corner of the left opening has swung round to 45°
       - {minimum: [41, 65], distance: [0.5, 1.0]}
+    # or its near corner is about to leave the usable view (±130°: the body beams are masked),
+    # 0.1 w before the centre — an opening into an open room has no far corner
+    centre_or:
+      - {minimum: [127, 130], distance: [0.55, 0.8]}
     turn_complete:
       left:   # both corners of the way ahead-and-back now at ±45° (a T seen from its stem)
         - {minimum: [33, 57], distance: [0.5, 1.0]}
@@ -152,6 +157,8 @@ patterns:
       - free: [-110, -70]
     centre:
       - {minimum: [-65, -41], distance: [0.5, 1.0]}
+    centre_or:
+      - {minimum: [-130, -127], distance: [0.55, 0.8]}
     turn_complete:
       right:
         - {minimum: [33, 57], distance: [0.5, 1.0]}

@@ -262,3 +262,25 @@ def test_set_overrides_reach_the_patterns() -> None:
     percept = percept_at(crossing_walls({"left", "right"}, 1.0), -0.15)  # 0.65 m to the wall
     assert patterns.match(percept, 1.0).at_centre
     assert not CrossingPatterns.load(CROSSINGS).match(percept, 1.0).at_centre
+
+
+def test_an_opening_into_an_open_room_is_centred_by_its_near_corner(
+    patterns: CrossingPatterns,
+) -> None:
+    # Right of the crossing an open room: no far corner at -45°, only the near corner, which
+    # reaches the edge of the usable view (±130°) just before the centre.
+    h = 0.5
+    walls = [(-3.0, h, 3.0, h), (-3.0, -h, -h, -h), (-h, -h, -h, -3.0), (-h, -3.0, 3.0, -3.0)]
+    eye = Eye(walls, 0.01, seed=7)
+    ticks = [(float(x), patterns.match(eye.see(float(x), 0.0, 0.0), 1.0)) for x in
+             np.arange(-1.5, 0.2, 0.01)]  # fmt: skip
+    first = next(x for x, s in ticks if s.at_centre)
+    assert -0.15 <= first <= 0.02, first
+    assert next(s for _, s in ticks if s.at_centre).crossing == "right_straight"
+    plain = CrossingPatterns.load(
+        MACHINES_DIR / "crossings.yaml",
+        [parse_override("crossings.patterns.right_straight.centre_or=[]")],
+    )
+    views = [percept_at(walls, x, 0.0, 0.0, noise_sigma_m=0.01) for x in (-0.1, -0.05, 0.0)]
+    assert [patterns.match(v, 1.0).crossing for v in views] == ["right_straight"] * 3
+    assert not any(plain.match(v, 1.0).at_centre for v in views)  # the far-corner rule alone

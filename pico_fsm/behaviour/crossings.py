@@ -6,8 +6,9 @@
 
 Each pattern is a list of *rules* over angular regions (degrees, 0 ahead, + left), tried in the
 file's order; the first pattern whose ``match`` rules all hold is the situation. Its ``centre``
-rules say when PICO is in the middle of the crossing, and ``turn_complete`` holds one rule list per
-choice. One generic matcher: adding a crossing type is a YAML edit.
+rules say when PICO is in the middle of the crossing (or its ``centre_or`` rules, a second way to
+see it), and ``turn_complete`` holds one rule list per choice. One generic matcher: adding a
+crossing type is a YAML edit.
 
 Rule kinds (one per rule):
 
@@ -93,6 +94,8 @@ class Pattern:
     crossing: bool = True  # false: not a decision point (corridor, open space)
     match: tuple[Rule, ...] = ()
     centre: tuple[Rule, ...] = ()  # empty: never "at the centre"
+    # or these: a second way to see the centre, where the first one's minima may be missing
+    centre_or: tuple[Rule, ...] = ()
     turn_complete: dict[str, tuple[Rule, ...]] = field(default_factory=dict)  # choice -> rules
 
 
@@ -150,7 +153,7 @@ def _check(spec: CrossingsFile, doc: Doc, fov_deg: tuple[float, float]) -> None:
             raise doc.error(path, f"pattern '{p.name}' has no 'match' rules")
         if p.code is not None and (p.code[0] != 3 or any(v not in (0, 1) for v in p.code[1:])):
             raise doc.error((*path, "code"), "code is [3, right, ahead, left] with 0 wall, 1 open")
-        for section in ("match", "centre"):
+        for section in ("match", "centre", "centre_or"):
             for j, rule in enumerate(getattr(p, section)):
                 _check_rule(rule, doc, (*path, section, j), fov_deg)
         for choice, rules in p.turn_complete.items():
@@ -243,7 +246,10 @@ class CrossingPatterns:
         w = self.width(corridor_width_m)
         for p in self.spec.patterns:
             if self.all_hold(p.match, percept, w):
-                at_centre = p.crossing and bool(p.centre) and self.all_hold(p.centre, percept, w)
+                at_centre = p.crossing and (
+                    (bool(p.centre) and self.all_hold(p.centre, percept, w))
+                    or (bool(p.centre_or) and self.all_hold(p.centre_or, percept, w))
+                )
                 return Situation(
                     crossing=p.name,
                     openings=frozenset(p.openings),
