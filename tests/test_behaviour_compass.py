@@ -62,10 +62,11 @@ def test_start_turn_aims_at_the_maze_axis_not_the_crooked_start() -> None:
     pico = Pico(percept=percept_at(crossing_walls({"left", "right"}, 1.0), 0.0, 0.0, DEG(8.0)))
     pico.memory.turn_choice, pico.memory.yaw_drift_rad = "left", DEG(2.0)
     a.start_turn(pico)
-    assert pico.memory.turn_target_axis == pytest.approx(0.5 * math.pi)
+    # the target is the maze axis at 90° (drift-corrected heading 6° now): 84° to go
+    assert ctl.turn_target_error(pico) == pytest.approx(DEG(6.0) - 0.5 * math.pi)
     pico.memory.yaw_drift_rad = None
     a.start_turn(pico)
-    assert pico.memory.turn_target_axis is None
+    assert ctl.turn_target_error(pico) is None
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +80,7 @@ def turned_at_t(patterns: CrossingPatterns, yaw_deg: float, reference: bool) -> 
     pico.memory.turn_choice, pico.memory.crossing = "left", "t_crossing"
     pico.memory.turn_start_yaw, pico.memory.corridor_width_m = 0.0, 1.0
     if reference:
-        pico.memory.yaw_drift_rad, pico.memory.turn_target_axis = 0.0, 0.5 * math.pi
+        pico.memory.yaw_drift_rad = 0.0  # the turn from 0° aims at the axis at 90°
     return pico
 
 
@@ -98,7 +99,7 @@ def test_turn_in_place_slows_down_towards_the_maze_axis() -> None:
     pico = Pico(percept=percept_at(walls, 0.0, 0.0, DEG(75.0)))
     pico.memory.turn_choice, pico.memory.turn_start_yaw = "left", DEG(-20.0)  # odometry: 95°
     fast = ctl.turn_in_place(pico).angular_z
-    pico.memory.yaw_drift_rad, pico.memory.turn_target_axis = 0.0, 0.5 * math.pi
+    pico.memory.yaw_drift_rad = 0.0  # the turn from -20° aims at the axis at 90°
     slow = ctl.turn_in_place(pico).angular_z
     assert slow > 0.0 and fast == pytest.approx(0.25)  # odometry thinks it overshot
     assert slow == pytest.approx(0.8 * 15.0 / 25.0)  # 15° to go of the 25° slow-down

@@ -8,14 +8,13 @@ from typing import Any
 
 import numpy as np
 
-from pico_fsm.behaviour.compass import axis_of, sample_drift, update_drift
-from pico_fsm.behaviour.controllers import TURN_TARGET_RAD
+from pico_fsm.behaviour.compass import sample_drift, update_drift
+from pico_fsm.behaviour.controllers import pair_between_walls
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     corridor_state,
     minima_in,
     near_minima,
-    wall_pair,
 )
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
@@ -47,12 +46,13 @@ def remember_width(
     if pico.percept is None:
         return
     p = pico.percept
-    width = pico.memory.corridor_width_m
-    pair = wall_pair(p, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg)
+    pair = pair_between_walls(
+        pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg
+    )
     if pair is not None:
         pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
         return
-    if width is not None:
+    if pico.memory.corridor_width_m is not None:
         return
     minima = near_minima(p.extrema.minima, max_distance_m)
     tol = math.radians(angle_tolerance_deg)
@@ -168,14 +168,8 @@ def choose_direction(
 
 @action("start_turn")
 def start_turn(pico: Pico) -> None:
-    """Store the odometry yaw at the start of the turn (turn_in_place, turn_complete read it),
-    and, with a heading reference, the maze axis the turn aims for."""
-    mem = pico.memory
-    mem.turn_start_yaw = yaw = _odometry(pico)[1]
-    mem.turn_target_axis = None
-    if mem.yaw_drift_rad is not None:
-        turn = TURN_TARGET_RAD.get(mem.turn_choice or "ahead", 0.0)
-        mem.turn_target_axis = axis_of(yaw, mem.yaw_drift_rad) + turn
+    """Store the odometry yaw at the start of the turn (turn_in_place, turn_complete read it)."""
+    pico.memory.turn_start_yaw = _odometry(pico)[1]
 
 
 @action("calibrate_heading")
@@ -194,17 +188,15 @@ def calibrate_heading(
     ``max_heading_deg``: a steep view of the walls is less precise) gives one drift sample,
     averaged with ``gain`` per tick (pico_fsm.behaviour.compass).
     """
-    if pico.percept is None:
-        return
-    p = pico.percept
-    width = pico.memory.corridor_width_m
-    pair = wall_pair(p, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg)
-    if pair is None:
+    pair = pair_between_walls(
+        pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg
+    )
+    if pico.percept is None or pair is None:
         return
     _, _, heading = corridor_state(*pair)
     if abs(heading) > math.radians(max_heading_deg):
         return
-    sample = sample_drift(p.odometry.yaw, heading)
+    sample = sample_drift(pico.percept.odometry.yaw, heading)
     pico.memory.yaw_drift_rad = update_drift(pico.memory.yaw_drift_rad, sample, gain)
 
 

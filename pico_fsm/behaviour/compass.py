@@ -15,12 +15,9 @@ from __future__ import annotations
 
 import math
 
+from pico_fsm.behaviour.geometry import wrap_angle
+
 QUARTER = 0.5 * math.pi
-
-
-def wrap_angle(a: float) -> float:
-    """``a`` wrapped into [-π, π)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def off_quarter(a: float) -> float:

@@ -8,8 +8,13 @@ from __future__ import annotations
 
 import math
 
-from pico_fsm.behaviour.controllers import TURN_TARGET_RAD, turn_target_error, turned_rad
-from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, wall_pair, wrap_angle
+from pico_fsm.behaviour.controllers import (
+    TURN_TARGET_RAD,
+    pair_between_walls,
+    turn_target_error,
+    turned_rad,
+)
+from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, wrap_angle
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import condition
 
@@ -23,11 +28,8 @@ def _between(
     width_tolerance: float,
     foot_span_deg: float,
 ) -> bool:
-    if pico.percept is None:
-        return False
-    width = pico.memory.corridor_width_m
-    pair = wall_pair(
-        pico.percept, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg
+    pair = pair_between_walls(
+        pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg
     )
     return pair is not None
 

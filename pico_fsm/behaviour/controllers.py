@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from pico_fsm.behaviour.compass import axis_error, error_to
+from pico_fsm.behaviour.compass import axis_error, axis_of, error_to
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     closest,
@@ -97,11 +97,33 @@ def off_axis_rad(pico: Pico) -> float | None:
 
 
 def turn_target_error(pico: Pico) -> float | None:
-    """How far PICO still is from the maze axis the turn aims for (rad, + left of it)."""
-    mem = pico.memory
-    if mem.turn_target_axis is None or mem.yaw_drift_rad is None or pico.percept is None:
+    """How far PICO still is from the maze axis the turn aims for (rad, + left of it): the axis
+    nearest the heading at ``start_turn``, turned by the choice. None without a reference."""
+    mem, drift = pico.memory, pico.memory.yaw_drift_rad
+    if mem.turn_start_yaw is None or drift is None or pico.percept is None:
         return None
-    return error_to(pico.percept.odometry.yaw, mem.yaw_drift_rad, mem.turn_target_axis)
+    target = axis_of(mem.turn_start_yaw, drift) + TURN_TARGET_RAD.get(mem.turn_choice or "", 0.0)
+    return error_to(pico.percept.odometry.yaw, drift, target)
+
+
+def pair_between_walls(
+    pico: Pico,
+    angle_tolerance_deg: float,
+    max_distance_m: float,
+    width_tolerance: float,
+    foot_span_deg: float,
+) -> tuple[Extremum, Extremum] | None:
+    """The seed's between-walls pair (:func:`wall_pair`) against the remembered width."""
+    if pico.percept is None:
+        return None
+    return wall_pair(
+        pico.percept,
+        angle_tolerance_deg,
+        max_distance_m,
+        pico.memory.corridor_width_m,
+        width_tolerance,
+        foot_span_deg,
+    )
 
 
 def hold_axis(
@@ -161,13 +183,8 @@ def follow_corridor(
     follows; without a wall pair PICO drives straight on, slowly. The pair is chosen as in
     ``between_walls`` (same tolerances).
     """
-    width = pico.memory.corridor_width_m
-    pair = (
-        None
-        if pico.percept is None
-        else wall_pair(
-            pico.percept, angle_tolerance_deg, max_distance_m, width, width_tolerance, foot_span_deg
-        )
+    pair = pair_between_walls(
+        pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg
     )
     if pair is None:
         return Twist(linear_x=0.5 * speed_mps)

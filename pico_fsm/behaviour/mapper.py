@@ -562,14 +562,11 @@ class ReplayPlan:
     def _choose_by_position(self, seen: set[str] | frozenset[str] | None) -> str:
         assert self._by_position is not None and self._arrived_at is not None
         xy, heading = self._arrived_at
-        near = [
-            (math.dist(xy, p.xy), i)
-            for i, p in enumerate(self._by_position)
-            if i not in self._used and math.dist(xy, p.xy) <= self.loop_tolerance_m
-        ]
-        if not near:
+        unused = [None if i in self._used else p.xy for i, p in enumerate(self._by_position)]
+        found = find_revisit(xy, unused, self.loop_tolerance_m)  # as exploring recognises nodes
+        if found is None:
             return self._take(ReplayStep(_way_on(xy, seen), frozenset()))
-        _, i = min(near)
+        i = found.node_index
         self._used.add(i)
         self._next = len(self._used)
         direction = SLOTS[(self._by_position[i].taken - heading - 2) % 4]

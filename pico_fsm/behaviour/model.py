@@ -23,9 +23,8 @@ class Memory:
     crossing: str | None = None  # crossing type found at the last centre
     turn_start_yaw: float | None = None  # odometry yaw when the turn began
     # The heading reference (pico_fsm.behaviour.compass): odometry's yaw drift off the maze axes,
-    # once measured between walls, and the drift-corrected axis a turn aims for.
+    # once measured between walls.
     yaw_drift_rad: float | None = None
-    turn_target_axis: float | None = None
     last_progress_t: float = 0.0  # for stuck detection
     last_progress_xy: tuple[float, float] = (0.0, 0.0)
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
