@@ -153,3 +153,89 @@ def test_bare_txt_grid_uses_default_sizes(tmp_path: Path) -> None:
     p.write_text(EXAMPLE, "utf-8")
     maze = load_maze(p)
     assert maze.name == "tiny" and maze.bounds == pytest.approx((-0.05, -0.05, 3.05, 2.05))
+
+
+# --- mixed cell sizes -------------------------------------------------------------------------
+
+T_BRANCH = """\
+o---o---o---o
+  .
+o---o   o---o
+    | ^ |
+    o---o
+"""
+
+
+def test_column_widths_and_row_heights_place_every_wall_on_its_grid_line() -> None:
+    # A 0.7 m side branch off a 1.4 m stem (0.1 m walls): the docstring's example.
+    maze = maze_from_grid(
+        T_BRANCH, 1.0, 0.1, column_widths_m=[0.8, 1.5, 0.8], row_heights_m=[0.8, 1.5]
+    )
+    assert maze.bounds == pytest.approx((-0.05, -0.05, 3.1 + 0.05, 2.3 + 0.05))
+    # The stem's walls at x = 0.8 and 2.3, its clear width 1.4 m.
+    assert maze.in_wall(0.8 + 0.04, 0.7) and maze.in_wall(2.3 - 0.04, 0.7)
+    assert not maze.in_wall(0.8 + 0.06, 0.7) and not maze.in_wall(2.3 - 0.06, 0.7)
+    # The branch: the line under it at y = 1.5, the outer wall at y = 2.3; 0.7 m clear.
+    assert maze.in_wall(0.4, 1.5 + 0.04) and not maze.in_wall(0.4, 1.5 + 0.06)
+    assert maze.in_wall(0.4, 2.3 - 0.04) and not maze.in_wall(0.4, 2.3 - 0.06)
+    # The spawn is the start cell's centre; an exit disc sits outside each end of the branch,
+    # as wide as its row.
+    assert (maze.spawn.x, maze.spawn.y) == pytest.approx((1.55, 0.75))
+    left, right = sorted(maze.exits, key=lambda d: d.x)
+    assert (left.x, left.y, left.radius) == pytest.approx((-0.4, 1.9, 0.4))
+    assert (right.x, right.y, right.radius) == pytest.approx((3.5, 1.9, 0.4))
+
+
+def test_sizes_equal_to_the_cell_size_build_the_uniform_maze() -> None:
+    uniform = maze_from_grid(EXAMPLE, 0.8, 0.1)
+    listed = maze_from_grid(EXAMPLE, 5.0, 0.1, column_widths_m=[0.8] * 3, row_heights_m=[0.8] * 2)
+    assert len(listed.walls) == len(uniform.walls)
+    for a, b in zip(listed.walls, uniform.walls, strict=True):
+        assert (a.x0, a.y0, a.x1, a.y1) == pytest.approx((b.x0, b.y0, b.x1, b.y1))
+    assert (listed.spawn.x, listed.spawn.y, listed.spawn.yaw) == pytest.approx(
+        (uniform.spawn.x, uniform.spawn.y, uniform.spawn.yaw)
+    )
+    assert len(listed.exits) == len(uniform.exits) == 1
+    (a,), (b,) = listed.exits, uniform.exits
+    assert (a.x, a.y, a.radius) == pytest.approx((b.x, b.y, b.radius))
+
+
+def test_only_one_axis_may_be_listed() -> None:
+    maze = maze_from_grid(EXAMPLE, 1.0, 0.1, column_widths_m=[2.0, 1.0, 0.5])
+    assert maze.bounds == pytest.approx((-0.05, -0.05, 3.55, 2.05))
+    assert maze.in_wall(3.0, 1.5)  # the '|' right of the middle cell of the first row
+    assert (maze.spawn.x, maze.spawn.y) == pytest.approx((1.0, 1.5))
+    assert maze.spawn.yaw == pytest.approx(0.0)  # S faces its longest open run: 1 m right
+
+
+def _grid_file(tmp_path: Path, extra: str) -> Path:
+    p = tmp_path / "g.yaml"
+    body = "".join(f"  {line}\n" for line in EXAMPLE.split("\n"))
+    p.write_text(f"name: g\nwall_thickness_m: 0.1\n{extra}grid: |\n{body}", "utf-8")
+    return p
+
+
+def test_yaml_grid_file_with_sizes_loads(tmp_path: Path) -> None:
+    p = _grid_file(tmp_path, "column_widths_m: [1.2, 0.8, 1.0]\nrow_heights_m: [0.9, 1.6]\n")
+    maze = load_maze(p)
+    assert maze.bounds == pytest.approx((-0.05, -0.05, 3.05, 2.55))
+    assert (maze.spawn.x, maze.spawn.y) == pytest.approx((0.6, 2.05))
+
+
+@pytest.mark.parametrize(
+    ("extra", "line", "message"),
+    [
+        ("column_widths_m: [1.0, 1.0]\n", 3, "column_widths_m has 2 values but the grid has 3"),
+        ("row_heights_m: [1.0, 1.0, 1.0]\n", 3, "row_heights_m has 3 values but the grid has 2"),
+        ("cell_size_m: 1.0\nrow_heights_m: [1.0, 0.15]\n", 4, r"row_heights_m\[1\] = 0.15"),
+    ],
+)
+def test_yaml_grid_size_list_errors_point_at_the_key(
+    tmp_path: Path, extra: str, line: int, message: str
+) -> None:
+    p = _grid_file(tmp_path, extra)
+    with pytest.raises(InputError, match=message) as info:
+        load_maze(p)
+    loc = info.value.location
+    assert (loc.file, loc.line) == (str(p), line)
+    assert str(info.value).startswith(f"{p}:{line}:")

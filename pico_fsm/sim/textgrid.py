@@ -18,11 +18,32 @@ the end of a line read as spaces (ragged right edges are fine — but a missing 
 
 Geometry: cells are ``cell_size_m`` square, walls ``wall_thickness_m`` thick centred on the grid
 lines; the top-left post is at (0, rows·cell), x to the right, y up.
+
+Mixed cell sizes: ``column_widths_m: [..]`` (one per column, left first) and
+``row_heights_m: [..]`` (one per row, top row first) give each column and row its own size,
+measured grid line to grid line (the clear width between two walls is that minus the wall
+thickness); an axis without a list uses ``cell_size_m``. Each list must have as many values as
+the drawing has columns (rows), each at least twice the wall thickness. Walls, the exit discs
+(one cell outside a gap, as wide as its cell) and the start marker's spawn (its cell's centre)
+follow those sizes; the drawing itself stays the same. E.g. a 0.7 m side branch off a 1.4 m
+stem, 0.1 m walls::
+
+    wall_thickness_m: 0.1
+    column_widths_m: [0.8, 1.5, 0.8]
+    row_heights_m: [0.8, 1.5]
+    grid: |
+      o---o---o---o
+        .
+      o---o   o---o
+          | ^ |
+          o---o
 """
 
 from __future__ import annotations
 
+import bisect
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -48,6 +69,8 @@ class GridFile:
     grid: str  # the drawing (a YAML block scalar: ``grid: |``)
     cell_size_m: float = field(default=1.0, metadata={"min": 0.01})
     wall_thickness_m: float = field(default=0.1, metadata={"min": 0.001})
+    column_widths_m: tuple[float, ...] | None = None  # m per column, left first
+    row_heights_m: tuple[float, ...] | None = None  # m per row, top first
     spawn: tuple[float, float, float] | None = None  # x m, y m, yaw rad; else S or an arrow
     exit: Any = None  # [x, y, radius] or a list of them; else the gaps in the outer wall
     name: str = ""
@@ -62,6 +85,105 @@ class Grid:
     h_walls: tuple[tuple[bool, ...], ...]  # [rows + 1][cols]: post line r, between posts c, c+1
     v_walls: tuple[tuple[bool, ...], ...]  # [rows][cols + 1]: cell line r, left of cell c
     start: tuple[int, int, str] | None  # (row, col, 'S' or an arrow), row 0 at the top
+
+
+@dataclass(frozen=True)
+class CellGeometry:
+    """Where a grid's lines are in the map frame: ``xs[c]`` is the x of the vertical line left
+    of column c (``xs[0] = 0``), ``ys[r]`` the y of post line r (``ys[0]`` the top,
+    ``ys[rows] = 0``)."""
+
+    xs: tuple[float, ...]  # cols + 1 values, m, ascending
+    ys: tuple[float, ...]  # rows + 1 values, m, descending
+
+    @classmethod
+    def of(
+        cls,
+        rows: int,
+        cols: int,
+        cell_size_m: float,
+        column_widths_m: Sequence[float] | None = None,
+        row_heights_m: Sequence[float] | None = None,
+    ) -> CellGeometry:
+        """Uniform ``cell_size_m`` cells, or the given size per column (row, top first)."""
+        if column_widths_m is None:
+            xs = tuple(c * cell_size_m for c in range(cols + 1))
+        else:
+            xs = tuple(_cumulative(column_widths_m))
+        if row_heights_m is None:
+            height = rows * cell_size_m
+            ys = tuple(height - r * cell_size_m for r in range(rows + 1))
+        else:
+            below = _cumulative(list(reversed(row_heights_m)))  # from the bottom line up
+            ys = tuple(reversed(below))
+        return cls(xs, ys)
+
+    @property
+    def rows(self) -> int:
+        return len(self.ys) - 1
+
+    @property
+    def cols(self) -> int:
+        return len(self.xs) - 1
+
+    def width(self, c: int) -> float:
+        """Column c's size, grid line to grid line (m)."""
+        return self.xs[c + 1] - self.xs[c]
+
+    def height(self, r: int) -> float:
+        """Row r's size, grid line to grid line (m)."""
+        return self.ys[r] - self.ys[r + 1]
+
+    def centre(self, r: int, c: int) -> tuple[float, float]:
+        """(x, y) of the centre of cell (r, c)."""
+        return (self.xs[c] + self.xs[c + 1]) / 2, (self.ys[r] + self.ys[r + 1]) / 2
+
+    def cell_at(self, x: float, y: float) -> tuple[int, int] | None:
+        """(row, col) of the cell containing (x, y), None outside the grid."""
+        col = bisect.bisect_right(self.xs, x) - 1
+        row = bisect.bisect_right([-v for v in self.ys], -y) - 1
+        if 0 <= row < self.rows and 0 <= col < self.cols:
+            return row, col
+        return None
+
+
+def _cumulative(sizes: Sequence[float]) -> list[float]:
+    out, total = [0.0], 0.0
+    for size in sizes:
+        total += size
+        out.append(total)
+    return out
+
+
+class GridSizeError(InputError):
+    """A bad ``column_widths_m``/``row_heights_m`` list; ``key`` names it (file loaders point
+    at that key)."""
+
+    def __init__(self, location: Location | str, message: str, key: str = "") -> None:
+        super().__init__(location, message)
+        self.key = key
+
+    def __reduce__(self) -> tuple:
+        return (type(self), (self.location, self.message, self.key))
+
+
+def _check_sizes(
+    sizes: Sequence[float] | None, count: int, what: str, key: str, wall: float, loc: Location
+) -> None:
+    if sizes is None:
+        return
+    if len(sizes) != count:
+        raise GridSizeError(
+            loc, f"{key} has {len(sizes)} values but the grid has {count} {what}", key
+        )
+    for i, size in enumerate(sizes):
+        if not (math.isfinite(size) and size >= 2 * wall):
+            raise GridSizeError(
+                loc,
+                f"{key}[{i}] = {size} m: each size must be at least twice the wall thickness "
+                f"({2 * wall:g} m)",
+                key,
+            )
 
 
 def _prepare(text: str) -> tuple[list[str], int, int]:
@@ -157,22 +279,28 @@ def _runs(flags: tuple[bool, ...] | list[bool]) -> list[tuple[int, int]]:
     return out
 
 
-def grid_walls(grid: Grid, cell: float, wall: float) -> tuple[Rect, ...]:
-    """One rectangle per straight run of walls (posts included)."""
-    height, half = grid.rows * cell, wall / 2
+def grid_walls(grid: Grid, cell: float | CellGeometry, wall: float) -> tuple[Rect, ...]:
+    """One rectangle per straight run of walls (posts included); ``cell`` is the cell size or
+    the grid's :class:`CellGeometry`."""
+    geo = _geometry(grid, cell)
+    xs, ys, half = geo.xs, geo.ys, wall / 2
     rects = []
     for r, row in enumerate(grid.h_walls):
-        y = height - r * cell
+        y = ys[r]
         for a, b in _runs(row):
-            rects.append(Rect(a * cell - half, y - half, b * cell + half, y + half))
+            rects.append(Rect(xs[a] - half, y - half, xs[b] + half, y + half))
     for c in range(grid.cols + 1):
         column = [grid.v_walls[r][c] for r in range(grid.rows)]
-        x = c * cell
+        x = xs[c]
         for a, b in _runs(column):
-            rects.append(
-                Rect(x - half, height - b * cell - half, x + half, height - a * cell + half)
-            )
+            rects.append(Rect(x - half, ys[b] - half, x + half, ys[a] + half))
     return tuple(rects)
+
+
+def _geometry(grid: Grid, cell: float | CellGeometry) -> CellGeometry:
+    if isinstance(cell, CellGeometry):
+        return cell
+    return CellGeometry.of(grid.rows, grid.cols, cell)
 
 
 def reachable(grid: Grid, start: tuple[int, int]) -> set[tuple[int, int]]:
@@ -189,10 +317,14 @@ def reachable(grid: Grid, start: tuple[int, int]) -> set[tuple[int, int]]:
     return seen
 
 
-def grid_exits(grid: Grid, cell: float, start: tuple[int, int] | None = None) -> tuple[Disc, ...]:
-    """A disc one cell outside every gap in the outer wall (with ``start``: only the gaps of the
-    cells reachable from it, so that sealed-off empty parts of a drawing do not count)."""
-    height, r = grid.rows * cell, cell / 2
+def grid_exits(
+    grid: Grid, cell: float | CellGeometry, start: tuple[int, int] | None = None
+) -> tuple[Disc, ...]:
+    """A disc one cell outside every gap in the outer wall, as wide as the gap's cell (with
+    ``start``: only the gaps of the cells reachable from it, so that sealed-off empty parts of a
+    drawing do not count)."""
+    geo = _geometry(grid, cell)
+    xs, ys = geo.xs, geo.ys
     ok = reachable(grid, start) if start is not None else None
 
     def counts(row: int, col: int) -> bool:
@@ -200,16 +332,17 @@ def grid_exits(grid: Grid, cell: float, start: tuple[int, int] | None = None) ->
 
     discs = []
     for c in range(grid.cols):
+        x, r = (xs[c] + xs[c + 1]) / 2, geo.width(c) / 2
         if not grid.h_walls[0][c] and counts(0, c):
-            discs.append(Disc((c + 0.5) * cell, height + r, r))
+            discs.append(Disc(x, ys[0] + r, r))
         if not grid.h_walls[grid.rows][c] and counts(grid.rows - 1, c):
-            discs.append(Disc((c + 0.5) * cell, -r, r))
+            discs.append(Disc(x, ys[grid.rows] - r, r))
     for row in range(grid.rows):
-        y = height - (row + 0.5) * cell
+        y, r = (ys[row] + ys[row + 1]) / 2, geo.height(row) / 2
         if not grid.v_walls[row][0] and counts(row, 0):
-            discs.append(Disc(-r, y, r))
+            discs.append(Disc(xs[0] - r, y, r))
         if not grid.v_walls[row][grid.cols] and counts(row, grid.cols - 1):
-            discs.append(Disc(grid.cols * cell + r, y, r))
+            discs.append(Disc(xs[grid.cols] + r, y, r))
     return tuple(discs)
 
 
@@ -235,15 +368,28 @@ def open_run(grid: Grid, r: int, c: int, dr: int, dc: int) -> int:
     return n
 
 
-def start_pose(grid: Grid, cell: float) -> Pose | None:
+def open_run_m(grid: Grid, geo: CellGeometry, r: int, c: int, dr: int, dc: int) -> float:
+    """:func:`open_run` in metres (the sizes of the cells driven through); leaving the grid
+    through a gap counts as the longest possible run."""
+    total = 0.0
+    while not _blocked(grid, r, c, dr, dc):
+        r, c = r + dr, c + dc
+        if not (0 <= r < grid.rows and 0 <= c < grid.cols):
+            return (geo.xs[-1] - geo.xs[0]) + (geo.ys[0] - geo.ys[-1])
+        total += geo.height(r) if dr else geo.width(c)
+    return total
+
+
+def start_pose(grid: Grid, cell: float | CellGeometry) -> Pose | None:
     """The spawn of the start marker: the cell centre, facing the arrow or the longest run."""
     if grid.start is None:
         return None
+    geo = _geometry(grid, cell)
     r, c, mark = grid.start
-    x, y = (c + 0.5) * cell, grid.rows * cell - (r + 0.5) * cell
+    x, y = geo.centre(r, c)
     if mark in ARROWS:
         return Pose(x, y, ARROWS[mark])
-    yaw = max(_HEADINGS, key=lambda h: open_run(grid, r, c, h[1], h[2]))[0]
+    yaw = max(_HEADINGS, key=lambda h: open_run_m(grid, geo, r, c, h[1], h[2]))[0]
     return Pose(x, y, yaw)
 
 
@@ -257,27 +403,32 @@ def maze_from_grid(
     first_col: int = 1,
     spawn: Pose | None = None,
     exits: tuple[Disc, ...] | None = None,
+    column_widths_m: Sequence[float] | None = None,
+    row_heights_m: Sequence[float] | None = None,
 ) -> Maze:
-    """A maze from a drawing. ``spawn``/``exits`` override the start marker and the gaps.
-    Errors point at ``source``, with the drawing's first character at ``first_line:first_col``."""
+    """A maze from a drawing. ``spawn``/``exits`` override the start marker and the gaps;
+    ``column_widths_m``/``row_heights_m`` (top row first) replace ``cell_size_m`` per column and
+    row (see the module docstring). Errors point at ``source``, with the drawing's first
+    character at ``first_line:first_col``; a bad size list raises :class:`GridSizeError`."""
     loc = Location(source, first_line, first_col)
     if not cell_size_m > 0 or not 0 < wall_thickness_m < cell_size_m:
         raise InputError(loc, "need cell_size_m > 0 and 0 < wall_thickness_m < cell_size_m")
     grid = parse_grid(text, source, first_line, first_col)
-    marker = start_pose(grid, cell_size_m)
+    wall = wall_thickness_m
+    _check_sizes(column_widths_m, grid.cols, "columns", "column_widths_m", wall, loc)
+    _check_sizes(row_heights_m, grid.rows, "rows", "row_heights_m", wall, loc)
+    geo = CellGeometry.of(grid.rows, grid.cols, cell_size_m, column_widths_m, row_heights_m)
+    marker = start_pose(grid, geo)
     if spawn is not None and marker is not None:
         raise InputError(loc, "the spawn is given twice (a start marker in the grid and a spawn)")
     spawn = spawn or marker
     if spawn is None:
         raise InputError(loc, "no spawn: mark the start cell with S or an arrow (^ > v <)")
-    walls = grid_walls(grid, cell_size_m, wall_thickness_m)
+    walls = grid_walls(grid, geo, wall)
     if not walls:
         raise InputError(loc, "the grid has no walls")
     if not exits:
-        row = math.floor((grid.rows * cell_size_m - spawn.y) / cell_size_m)
-        col = math.floor(spawn.x / cell_size_m)
-        inside = 0 <= row < grid.rows and 0 <= col < grid.cols
-        exits = grid_exits(grid, cell_size_m, (row, col) if inside else None)
+        exits = grid_exits(grid, geo, geo.cell_at(spawn.x, spawn.y))
     if not exits:
         raise InputError(loc, "no exit: the outer wall has no gap")
     maze = Maze(name=name, walls=walls, spawn=spawn, exits=exits, source=source)
@@ -322,7 +473,11 @@ def maze_from_grid_doc(doc: Doc, path: tuple[str | int, ...] = ()) -> Maze:
             first_col=first_col,
             spawn=spawn,
             exits=exits or None,
+            column_widths_m=cfg.column_widths_m,
+            row_heights_m=cfg.row_heights_m,
         )
+    except GridSizeError as exc:  # point at the list's key
+        raise doc.error((*path, exc.key), exc.message) from None
     except InputError as exc:
         if spawn is not None and "spawn" in exc.message:  # point at the spawn key instead
             raise doc.error((*path, "spawn"), exc.message) from None
