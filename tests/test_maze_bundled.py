@@ -24,7 +24,7 @@ CLEARANCE_M = 0.25  # about PICO's half width
 
 def test_there_are_bundled_mazes() -> None:
     names = {p.stem for p in BUNDLED}
-    assert {"emc2013", "corridor_left", "corridor_right"} <= names
+    assert {"emc2013", "corridor_left", "corridor_right", "emc_rooms"} <= names
     assert DEFAULT_MAZE.exists()
 
 
@@ -54,12 +54,51 @@ def test_emc2013_is_an_8_m_maze_of_few_rects_with_a_grey_dot_spawn() -> None:
 
 def test_emc2013_pgm_is_what_its_generator_draws(tmp_path: Path) -> None:
     gen_maze.write_bundled(tmp_path)
-    for name in ("emc2013", "corridor_left", "corridor_right"):
+    for name in ("emc2013", "corridor_left", "corridor_right", "emc_rooms"):
         assert (tmp_path / f"{name}.pgm").read_bytes() == (MAZES_DIR / f"{name}.pgm").read_bytes()
         assert (
             load_maze(tmp_path / f"{name}.yaml").walls
             == load_maze(MAZES_DIR / f"{name}.yaml").walls
         )
+
+
+def test_emc_rooms_is_a_7_m_maze_with_a_2_by_4_m_start_room_and_a_second_room() -> None:
+    maze = load_maze(MAZES_DIR / "emc_rooms.yaml")
+    xmin, ymin, xmax, ymax = maze.bounds
+    assert 6.0 <= xmax - xmin <= 8.0 and 6.0 <= ymax - ymin <= 8.0
+    layout = gen_maze.layout_emc_maze(
+        gen_maze.EMC_ROOMS_SEED, 5, 5, **gen_maze.EMC_ROOMS_OPTIONS, name="emc_rooms"
+    )
+    assert len(layout.rooms) == 2
+    geo, start = layout.geometry, layout.rooms[0]
+    size = sorted(
+        (
+            geo.xs[start.c0 + start.cols] - geo.xs[start.c0],
+            geo.ys[start.r0] - geo.ys[start.r0 + start.rows],
+        )
+    )
+    assert size[0] == pytest.approx(2.0, abs=0.4) and size[1] == pytest.approx(4.0, abs=0.4)
+    clear = [w - layout.grid_wall_m for w in (*layout.column_widths_m, *layout.row_heights_m)]
+    assert min(clear) < 1.0 and max(clear) > 1.4  # narrow and wide corridors in one maze
+    assert all(0.7 - 1e-9 <= w <= 1.6 + 1e-9 for w in clear)
+    # The loaded map is the generated maze: spawn (off-axis) in the start room, the exit.
+    s, made = maze.spawn, layout.maze()
+    assert (s.x, s.y, s.yaw) == pytest.approx((made.spawn.x, made.spawn.y, made.spawn.yaw))
+    cell = geo.cell_at(s.x, s.y)
+    assert cell is not None and start.contains(*cell)
+    assert abs((math.degrees(s.yaw) + 45) % 90 - 45) > 1.0
+    ((a,), (b,)) = maze.exits, made.exits
+    assert (a.x, a.y) == pytest.approx((b.x, b.y), abs=0.1)
+    assert shortest_path_length(maze, (s.x, s.y), CLEARANCE_M) > 8.0
+
+
+def test_pico_runs_in_emc_rooms() -> None:
+    from pico_fsm.run import Session, run_episode
+
+    ep = run_episode(Session.build(load_maze(MAZES_DIR / "emc_rooms.yaml"), seed=0), 3.0)
+    assert ep.error is None
+    assert ep.sim_time_s > 0 and ep.shortest_path_m is not None
+    assert math.isfinite(ep.shortest_path_m)
 
 
 # --- the crossing types a robot meets in emc2013 ----------------------------------------------

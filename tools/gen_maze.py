@@ -1,20 +1,52 @@
-"""Generate maze files: random perfect mazes (with optional loops) and the bundled mazes.
+"""Generate maze files: random perfect mazes (with optional loops), EMC-like mazes with rooms,
+and the bundled mazes.
 
     python tools/gen_maze.py --rows 8 --cols 8 --seed 3 -o out/m.yaml              # text grid
     python tools/gen_maze.py --rows 8 --cols 8 --loops 4 --format map -o out/m.yaml  # YAML+PGM
-    python tools/gen_maze.py --bundled                # rebuild mazes/emc2013.* and corridor_*.*
+    python tools/gen_maze.py --emc --rows 5 --cols 6 --seed 3 -o out/e.yaml        # EMC-like
+    python tools/gen_maze.py --emc --rows 6 --cols 6 --widths 0.7-1.6 --wall 0.05-0.2 \
+        --rooms 2 --pillar --exit-from room --loops 1 --format map -o out/e.yaml
+    python tools/gen_maze.py --bundled    # rebuild mazes/emc2013.*, corridor_*.* and emc_rooms.*
 
 Random mazes: randomized depth-first search from the spawn (the bottom-left corner cell, which is
 therefore a dead end facing its only open side, down a corridor), then ``--loops`` extra interior
 walls removed; one exit, a gap in the top wall on the far (right) half. Deterministic per seed.
+
+EMC-like mazes (``--emc``, :func:`generate_emc_maze`), shaped like the course's maps;
+deterministic per seed:
+
+- every column's width and every row's height is drawn from ``--widths`` (default 0.7-1.6): the
+  corridor's clear width between walls; a cell is that plus the thickest wall of ``--wall``, so
+  the drawn width is the corridor's least clear width.
+- ``--rooms`` (default 1-2) rooms: blocks of 2 x 2 to 3 x 3 cells with no inner walls, not
+  touching each other, each left by at least two corridors from its sides. The first is the start
+  room, 2 x 3 or 3 x 2 cells when it fits (about 2 x 4 m, as on the course).
+- the spawn is inside the start room, off its centre, at least 0.45 m from every wall, facing an
+  axis direction ± ``--heading-jitter`` degrees (default 20).
+- every wall segment (post to post) has its own thickness from ``--wall`` (default 0.05-0.2);
+  posts are squares as thick as their thickest segment, the outer wall's outer face is flush.
+  The text grid holds one thickness: the range's thickest (so its corridors are exactly the drawn
+  widths), with the sizes as ``column_widths_m``/``row_heights_m`` and the spawn as ``spawn``.
+- the rest is a randomized depth-first search maze over the cells and rooms (a room is one node)
+  plus ``--loops`` extra walls removed; every cell is reachable, and PICO (radius 0.2 m) fits
+  everywhere.
+- one exit: a gap in the outer wall at the border cell farthest (graph distance) from the spawn:
+  of a room other than the start room (``--exit-from room``; a corridor's when no such room is on
+  the border), of a corridor cell (``corridor``) or either (``any``). The maze is "out" in the
+  disc just outside the gap, as for the text grids.
+- ``--pillar``: a free-standing wall piece 0.3-0.6 m long with 0.8 m free all round it, in the
+  second room (so at least two rooms; the room is widened within ``--widths`` when it is too
+  small). Map format only: a text grid cannot hold it.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 
@@ -23,8 +55,8 @@ sys.path.insert(0, str(ROOT))
 
 from pico_fsm.messages import Pose  # noqa: E402
 from pico_fsm.sim.mapfile import save_map  # noqa: E402
-from pico_fsm.sim.maze import Maze  # noqa: E402
-from pico_fsm.sim.textgrid import maze_from_grid  # noqa: E402
+from pico_fsm.sim.maze import Disc, Maze, Rect  # noqa: E402
+from pico_fsm.sim.textgrid import CellGeometry, maze_from_grid  # noqa: E402
 
 # Directions in the drawing: name -> (d_row, d_col); row 0 is the top.
 _STEPS = {"^": (-1, 0), ">": (0, 1), "v": (1, 0), "<": (0, -1)}
@@ -156,6 +188,552 @@ def generate_maze(
     return maze_from_grid(generate_grid(rows, cols, loops, seed), cell_m, wall_m, name=name)
 
 
+# --- EMC-like mazes: rooms, mixed widths, mixed walls --------------------------------------------
+
+ExitFrom = Literal["any", "room", "corridor"]
+ROBOT_CLEARANCE_M = 0.45  # the spawn's least distance from any wall
+PILLAR_LENGTH_M = (0.3, 0.6)
+PILLAR_CLEARANCE_M = 0.8  # free space all round a pillar
+NARROWEST_M = 0.4  # PICO's diameter: a clear width at or below it cannot be driven
+
+
+@dataclass(frozen=True)
+class EmcOptions:
+    """The options of :func:`generate_emc_maze` besides its seed, size and loops."""
+
+    widths: tuple[float, float] = (0.7, 1.6)  # clear corridor width between walls, m
+    walls: tuple[float, float] = (0.05, 0.2)  # wall thickness, m (per segment)
+    rooms: tuple[int, int] = (1, 2)  # how many rooms, inclusive
+    pillar: bool = False  # a free-standing wall piece in a room other than the start room
+    exit_from: ExitFrom = "any"
+    heading_jitter_deg: float = 20.0  # the spawn heading: an axis direction ± this
+
+
+@dataclass(frozen=True)
+class Room:
+    """A block of cells with no inner walls: rows r0.., columns c0.. of the grid."""
+
+    r0: int
+    c0: int
+    rows: int
+    cols: int
+
+    def contains(self, r: int, c: int) -> bool:
+        return self.r0 <= r < self.r0 + self.rows and self.c0 <= c < self.c0 + self.cols
+
+    def cells(self) -> list[tuple[int, int]]:
+        return [
+            (r, c)
+            for r in range(self.r0, self.r0 + self.rows)
+            for c in range(self.c0, self.c0 + self.cols)
+        ]
+
+    def touches(self, other: Room) -> bool:
+        """True when the two blocks overlap or share a wall or a post (no cell in between)."""
+        return not (
+            self.r0 + self.rows < other.r0
+            or other.r0 + other.rows < self.r0
+            or self.c0 + self.cols < other.c0
+            or other.c0 + other.cols < self.c0
+        )
+
+
+Segment = tuple[str, int, int]  # ("h", r, c): Walls.h[r, c]; ("v", r, c): Walls.v[r, c]
+
+
+@dataclass
+class EmcLayout:
+    """An EMC-like maze before it becomes walls: the drawing, the sizes, the rooms, the spawn."""
+
+    name: str
+    walls: Walls
+    column_widths_m: list[float]  # grid line to grid line, left first
+    row_heights_m: list[float]  # grid line to grid line, top first
+    thickness: dict[Segment, float]  # m, per standing wall segment
+    grid_wall_m: float  # the text grid's one thickness: the range's thickest
+    rooms: list[Room]  # rooms[0] holds the spawn
+    spawn: Pose
+    exit: Segment  # the gap in the outer wall
+    pillar: Rect | None
+
+    @property
+    def geometry(self) -> CellGeometry:
+        rows, cols = len(self.row_heights_m), len(self.column_widths_m)
+        return CellGeometry.of(rows, cols, 1.0, self.column_widths_m, self.row_heights_m)
+
+    def maze(self) -> Maze:
+        """Walls of mixed thickness (each segment post to post, each post a square as thick as
+        its thickest segment; the outer wall's outer face flush, at half the thickest wall
+        outside the grid lines), the pillar, the spawn and one exit disc outside the gap."""
+        geo, h, v = self.geometry, self.walls.h, self.walls.v
+        xs, ys, face = geo.xs, geo.ys, self.grid_wall_m / 2
+        rows, cols = v.shape[0], h.shape[1]
+        rects = []
+        for (kind, r, c), t in sorted(self.thickness.items()):
+            if kind == "h":
+                y0, y1 = ys[r] - t / 2, ys[r] + t / 2
+                if r == 0:
+                    y0, y1 = ys[0] + face - t, ys[0] + face
+                elif r == rows:
+                    y0, y1 = ys[rows] - face, ys[rows] - face + t
+                rects.append(Rect(xs[c], y0, xs[c + 1], y1))
+            else:
+                x0, x1 = xs[c] - t / 2, xs[c] + t / 2
+                if c == 0:
+                    x0, x1 = xs[0] - face, xs[0] - face + t
+                elif c == cols:
+                    x0, x1 = xs[cols] + face - t, xs[cols] + face
+                rects.append(Rect(x0, ys[r + 1], x1, ys[r]))
+        for r in range(rows + 1):
+            for c in range(cols + 1):
+                touching = [("h", r, c - 1), ("h", r, c), ("v", r - 1, c), ("v", r, c)]
+                t = max((self.thickness.get(seg, 0.0) for seg in touching), default=0.0)
+                if t == 0:
+                    continue
+                x, y = xs[c], ys[r]
+                rects.append(  # on the outer wall: out to its face
+                    Rect(
+                        xs[0] - face if c == 0 else x - t / 2,
+                        ys[rows] - face if r == rows else y - t / 2,
+                        xs[cols] + face if c == cols else x + t / 2,
+                        ys[0] + face if r == 0 else y + t / 2,
+                    )
+                )
+        if self.pillar is not None:
+            rects.append(self.pillar)
+        return Maze(self.name, tuple(rects), self.spawn, (self._exit_disc(geo),))
+
+    def _exit_disc(self, geo: CellGeometry) -> Disc:
+        kind, r, c = self.exit
+        if kind == "h":
+            radius = geo.width(c) / 2
+            y = geo.ys[0] + radius if r == 0 else geo.ys[-1] - radius
+            return Disc((geo.xs[c] + geo.xs[c + 1]) / 2, y, radius)
+        radius = geo.height(r) / 2
+        x = geo.xs[0] - radius if c == 0 else geo.xs[-1] + radius
+        return Disc(x, (geo.ys[r] + geo.ys[r + 1]) / 2, radius)
+
+    def grid_yaml(self, comment: str = "") -> str:
+        """The text-grid file: the drawing, the sizes, one wall thickness, the spawn key."""
+        if self.pillar is not None:
+            raise ValueError("a text grid cannot hold a pillar; write the map format")
+        drawing = draw(self.walls, (-1, -1), " ")
+        head = "".join(f"# {line}\n" for line in comment.splitlines())
+        body = "".join(f"  {line}\n" for line in drawing.rstrip("\n").split("\n"))
+        s = self.spawn
+        return (
+            f"{head}name: {self.name}\n"
+            f"wall_thickness_m: {self.grid_wall_m:g}\n"
+            f"column_widths_m: [{', '.join(f'{w:g}' for w in self.column_widths_m)}]\n"
+            f"row_heights_m: [{', '.join(f'{w:g}' for w in self.row_heights_m)}]\n"
+            f"spawn: [{s.x:g}, {s.y:g}, {s.yaw:.10g}]\n"
+            f"grid: |\n{body}"
+        )
+
+
+def place_rooms(rows: int, cols: int, count: int, rng: np.random.Generator) -> list[Room]:
+    """Up to ``count`` rooms that do not touch each other. The first (the start room) is 2 × 3
+    or 3 × 2 cells when it fits, the others 2–3 × 2–3; a room never fills the grid. Up to
+    ROOM_TRIES random placements, the first that holds ``count`` rooms (else the fullest)."""
+    best: list[Room] = []
+    for _ in range(ROOM_TRIES):
+        rooms = _try_rooms(rows, cols, count, rng)
+        if len(rooms) > len(best):
+            best = rooms
+        if len(best) == count:
+            break
+    return best
+
+
+ROOM_TRIES = 20
+
+
+def _try_rooms(rows: int, cols: int, count: int, rng: np.random.Generator) -> list[Room]:
+    rooms: list[Room] = []
+    for i in range(count):
+        shapes = [(2, 3), (3, 2)] if i == 0 else [(a, b) for a in (2, 3) for b in (2, 3)]
+        order = [shapes[int(k)] for k in rng.permutation(len(shapes))]
+        if i == 0:
+            order.append((2, 2))
+        for h, w in order:
+            if h > rows or w > cols or (h == rows and w == cols):
+                continue
+            spots = [
+                Room(r, c, h, w)
+                for r in range(rows - h + 1)
+                for c in range(cols - w + 1)
+                if not any(Room(r, c, h, w).touches(o) for o in rooms)
+            ]
+            if spots:
+                rooms.append(spots[int(rng.integers(len(spots)))])
+                break
+    return rooms
+
+
+class _Nodes:
+    """The maze graph of a grid with rooms: a room is one node, every other cell is one."""
+
+    def __init__(self, rows: int, cols: int, rooms: list[Room]) -> None:
+        self.rows, self.cols = rows, cols
+        self.of: dict[tuple[int, int], int] = {}
+        for k, room in enumerate(rooms):
+            for cell in room.cells():
+                self.of[cell] = k
+        n = len(rooms)
+        for r in range(rows):
+            for c in range(cols):
+                self.of.setdefault((r, c), n + r * cols + c)
+        # (node, neighbour) -> the wall segment between them, in a fixed order.
+        self.links: dict[int, dict[int, Segment]] = {}
+        for r in range(rows):
+            for c in range(cols):
+                for dr, dc in ((1, 0), (0, 1)):
+                    r2, c2 = r + dr, c + dc
+                    if r2 >= rows or c2 >= cols:
+                        continue
+                    a, b = self.of[(r, c)], self.of[(r2, c2)]
+                    if a == b:
+                        continue
+                    seg: Segment = ("h", r2, c) if dr else ("v", r, c2)
+                    self.links.setdefault(a, {})[b] = seg
+                    self.links.setdefault(b, {})[a] = seg
+
+
+def _carve_rooms(nodes: _Nodes, rooms: list[Room], rng: np.random.Generator) -> set[frozenset[int]]:
+    """A spanning tree of the node graph by randomized depth-first search from the start room,
+    then rearranged so that every room has at least two openings. Returns its edges."""
+    tree: set[frozenset[int]] = set()
+    seen, stack = {0}, [0]
+    while stack:
+        options = [b for b in nodes.links[stack[-1]] if b not in seen]
+        if not options:
+            stack.pop()
+            continue
+        nxt = options[int(rng.integers(len(options)))]
+        tree.add(frozenset((stack[-1], nxt)))
+        seen.add(nxt)
+        stack.append(nxt)
+    for k in range(len(rooms)):
+        while _degree(tree, k) < 2 and _add_opening(tree, nodes, k, len(rooms), rng):
+            pass
+    return tree
+
+
+def _degree(tree: set[frozenset[int]], node: int) -> int:
+    return sum(1 for e in tree if node in e)
+
+
+def _add_opening(
+    tree: set[frozenset[int]], nodes: _Nodes, room: int, n_rooms: int, rng: np.random.Generator
+) -> bool:
+    """Connect ``room`` to one more neighbour and cut the cycle that makes elsewhere (an edge
+    that leaves every room two openings), so the tree stays a tree. False when impossible."""
+    others = [b for b in nodes.links[room] if frozenset((room, b)) not in tree]
+    for i in rng.permutation(len(others)):
+        x = others[int(i)]
+        path = _tree_path(tree, x, room)
+        for a, b in zip(path, path[1:], strict=False):
+            if room in (a, b):
+                continue
+            if any(n < n_rooms and _degree(tree, n) <= 2 for n in (a, b)):
+                continue
+            tree.discard(frozenset((a, b)))
+            tree.add(frozenset((room, x)))
+            return True
+    return False
+
+
+def _tree_path(tree: set[frozenset[int]], start: int, goal: int) -> list[int]:
+    adjacent: dict[int, list[int]] = {}
+    for e in tree:
+        a, b = tuple(e)
+        adjacent.setdefault(a, []).append(b)
+        adjacent.setdefault(b, []).append(a)
+    came: dict[int, int] = {start: start}
+    todo = [start]
+    while todo:
+        node = todo.pop()
+        for nxt in sorted(adjacent.get(node, [])):
+            if nxt not in came:
+                came[nxt] = node
+                todo.append(nxt)
+    path = [goal]
+    while path[-1] != start:
+        path.append(came[path[-1]])
+    return path[::-1]
+
+
+def _open_cells(walls: Walls, start: tuple[int, int]) -> dict[tuple[int, int], int]:
+    """Steps from ``start`` to every cell reachable inside the grid (breadth first)."""
+    rows, cols = walls.v.shape[0], walls.h.shape[1]
+    dist, todo = {start: 0}, [start]
+    for r, c in todo:
+        for dr, dc in _STEPS.values():
+            n = (r + dr, c + dc)
+            inside = 0 <= n[0] < rows and 0 <= n[1] < cols
+            if inside and n not in dist and _is_open(walls, r, c, dr, dc):
+                dist[n] = dist[(r, c)] + 1
+                todo.append(n)
+    return dist
+
+
+def _outer_sides(rows: int, cols: int, r: int, c: int) -> list[Segment]:
+    sides: list[Segment] = []
+    if r == 0:
+        sides.append(("h", 0, c))
+    if r == rows - 1:
+        sides.append(("h", rows, c))
+    if c == 0:
+        sides.append(("v", r, 0))
+    if c == cols - 1:
+        sides.append(("v", r, cols))
+    return sides
+
+
+def _check_range(name: str, value: tuple[float, float], low: float) -> None:
+    lo, hi = value
+    if not low < lo <= hi:
+        raise ValueError(f"{name} must be a range {low} < low <= high, got {lo}-{hi}")
+
+
+def layout_emc_maze(
+    seed: int,
+    rows: int,
+    cols: int,
+    widths: tuple[float, float] = (0.7, 1.6),
+    walls: tuple[float, float] = (0.05, 0.2),
+    rooms: tuple[int, int] = (1, 2),
+    pillar: bool = False,
+    exit_from: ExitFrom = "any",
+    heading_jitter_deg: float = 20.0,
+    loops: int = 0,
+    name: str | None = None,
+) -> EmcLayout:
+    """The layout of :func:`generate_emc_maze` (which see); deterministic per seed."""
+    if rows < 3 or cols < 3:
+        raise ValueError("an EMC-like maze needs at least 3 rows and 3 columns")
+    _check_range("widths", widths, NARROWEST_M)
+    _check_range("walls", walls, 0.0)
+    if not 1 <= rooms[0] <= rooms[1]:
+        raise ValueError(f"rooms must be a range 1 <= low <= high, got {rooms[0]}-{rooms[1]}")
+    if pillar and rooms[1] < 2:
+        raise ValueError("a pillar stands in a room other than the start room: need rooms up to 2+")
+    if exit_from not in ("any", "room", "corridor"):
+        raise ValueError(f"exit_from must be any, room or corridor, got {exit_from!r}")
+    rng = np.random.default_rng(seed)
+    thickest = walls[1]
+
+    def clear() -> float:
+        return round(float(rng.uniform(*widths)), 2)
+
+    col_clear = [clear() for _ in range(cols)]
+    row_clear = [clear() for _ in range(rows)]
+    count = int(rng.integers(max(rooms[0], 2 if pillar else 1), rooms[1] + 1))
+    placed = place_rooms(rows, cols, count, rng)
+    if pillar and len(placed) < 2:
+        raise ValueError(f"no room for a second room (and its pillar) in {rows}x{cols} cells")
+
+    pillar_size: tuple[float, float] | None = None  # (along x, along y), m
+    if pillar:
+        length = round(float(rng.uniform(*PILLAR_LENGTH_M)), 2)
+        t = round(float(rng.uniform(*walls)), 3)
+        pillar_size = (length, t) if rng.integers(2) else (t, length)
+        room = placed[1]
+        for sizes, first, n, need in (
+            (col_clear, room.c0, room.cols, pillar_size[0]),
+            (row_clear, room.r0, room.rows, pillar_size[1]),
+        ):
+            _widen(sizes, first, n, need + 2 * PILLAR_CLEARANCE_M + 0.02, thickest, widths[1])
+    col_w = [round(w + thickest, 3) for w in col_clear]
+    row_h = [round(w + thickest, 3) for w in row_clear]
+
+    nodes = _Nodes(rows, cols, placed)
+    tree = _carve_rooms(nodes, placed, rng)
+    maze_walls = Walls.closed(rows, cols)
+    for e in tree:
+        a, b = tuple(e)
+        _knock(maze_walls, nodes.links[a][b])
+    standing = sorted(
+        {seg for links in nodes.links.values() for seg in links.values()}
+        - {nodes.links[a][b] for a, b in (tuple(e) for e in tree)}
+    )
+    for i in rng.permutation(len(standing))[: max(0, loops)]:
+        _knock(maze_walls, standing[int(i)])
+    for room in placed:  # no inner walls
+        for r, c in room.cells():
+            if room.contains(r + 1, c):
+                maze_walls.h[r + 1, c] = False
+            if room.contains(r, c + 1):
+                maze_walls.v[r, c + 1] = False
+
+    geo = CellGeometry.of(rows, cols, 1.0, col_w, row_h)
+    spawn = _spawn_in(placed[0], geo, thickest, heading_jitter_deg, rng)
+    spawn_cell = geo.cell_at(spawn.x, spawn.y)
+    assert spawn_cell is not None
+    exit_seg = _pick_exit(maze_walls, placed, spawn_cell, exit_from, rng)
+    _knock(maze_walls, exit_seg)
+
+    thickness: dict[Segment, float] = {}
+    for kind, flags in (("h", maze_walls.h), ("v", maze_walls.v)):
+        for r, c in zip(*np.nonzero(flags), strict=True):
+            thickness[(kind, int(r), int(c))] = round(float(rng.uniform(*walls)), 3)
+    pillar_rect = None
+    if pillar_size is not None:
+        pillar_rect = _place_pillar(placed[1], geo, pillar_size, thickest, rng)
+    return EmcLayout(
+        name=name or f"emc_{rows}x{cols}_l{loops}_s{seed}",
+        walls=maze_walls,
+        column_widths_m=col_w,
+        row_heights_m=row_h,
+        thickness=thickness,
+        grid_wall_m=thickest,
+        rooms=placed,
+        spawn=spawn,
+        exit=exit_seg,
+        pillar=pillar_rect,
+    )
+
+
+def _knock(walls: Walls, seg: Segment) -> None:
+    kind, r, c = seg
+    (walls.h if kind == "h" else walls.v)[r, c] = False
+
+
+def _widen(
+    clears: list[float], first: int, n: int, need_m: float, wall_m: float, most: float
+) -> None:
+    """Widen the clear widths ``clears[first:first+n]`` (each at most ``most``) until the room
+    they span is ``need_m`` wide inside its walls."""
+    inside = sum(clears[first : first + n]) + (n - 1) * wall_m
+    short = need_m - inside
+    if short <= 0:
+        return
+    for k in range(first, first + n):
+        clears[k] = min(most, math.ceil((clears[k] + short / n) * 100) / 100)
+    if sum(clears[first : first + n]) + (n - 1) * wall_m < need_m - 1e-9:
+        raise ValueError(f"a room of {n} cells cannot hold the pillar with --widths up to {most}")
+
+
+def _room_inside(room: Room, geo: CellGeometry, wall_m: float) -> tuple[float, ...]:
+    """(x0, y0, x1, y1) of the room's floor inside its walls (as thick as ``wall_m`` at most)."""
+    half = wall_m / 2
+    return (
+        geo.xs[room.c0] + half,
+        geo.ys[room.r0 + room.rows] + half,
+        geo.xs[room.c0 + room.cols] - half,
+        geo.ys[room.r0] - half,
+    )
+
+
+def _spawn_in(
+    room: Room, geo: CellGeometry, wall_m: float, jitter_deg: float, rng: np.random.Generator
+) -> Pose:
+    """A point of the room at least ROBOT_CLEARANCE_M from its walls, off its centre, facing an
+    axis direction ± ``jitter_deg``."""
+    x0, y0, x1, y1 = _room_inside(room, geo, wall_m)
+    m = ROBOT_CLEARANCE_M
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    x, y = cx, cy
+    while math.hypot(x - cx, y - cy) < 0.1:  # off the centre
+        x = round(float(rng.uniform(x0 + m, x1 - m)), 3)
+        y = round(float(rng.uniform(y0 + m, y1 - m)), 3)
+    yaw = int(rng.integers(4)) * math.pi / 2 + math.radians(
+        float(rng.uniform(-jitter_deg, jitter_deg))
+    )
+    return Pose(x, y, math.atan2(math.sin(yaw), math.cos(yaw)))
+
+
+def _pick_exit(
+    walls: Walls,
+    rooms: list[Room],
+    start: tuple[int, int],
+    exit_from: ExitFrom,
+    rng: np.random.Generator,
+) -> Segment:
+    """The outer-wall segment of the border cell farthest (graph distance) from ``start``: of a
+    room other than the start room, of a corridor cell, or of either (``any``). With ``room``
+    and no such room on the border, a corridor cell's."""
+    rows, cols = walls.v.shape[0], walls.h.shape[1]
+    dist = _open_cells(walls, start)
+
+    def kind(r: int, c: int) -> str:
+        k = next((i for i, room in enumerate(rooms) if room.contains(r, c)), None)
+        return "corridor" if k is None else ("start" if k == 0 else "room")
+
+    border = [(r, c) for r in range(rows) for c in range(cols) if _outer_sides(rows, cols, r, c)]
+    wanted = {"any": ("corridor", "room", "start"), "room": ("room",), "corridor": ("corridor",)}
+    cells = [rc for rc in border if kind(*rc) in wanted[exit_from]]
+    if not cells:
+        cells = [rc for rc in border if kind(*rc) == "corridor"]
+    far = max(dist[rc] for rc in cells)
+    sides = [seg for rc in cells if dist[rc] == far for seg in _outer_sides(rows, cols, *rc)]
+    return sides[int(rng.integers(len(sides)))]
+
+
+def _place_pillar(
+    room: Room,
+    geo: CellGeometry,
+    size: tuple[float, float],
+    wall_m: float,
+    rng: np.random.Generator,
+) -> Rect:
+    """A wall block of ``size`` inside ``room``, PILLAR_CLEARANCE_M from every wall."""
+    x0, y0, x1, y1 = _room_inside(room, geo, wall_m)
+    m = PILLAR_CLEARANCE_M
+    sx, sy = size
+    cx = round(float(rng.uniform(x0 + m + sx / 2, x1 - m - sx / 2)), 3)
+    cy = round(float(rng.uniform(y0 + m + sy / 2, y1 - m - sy / 2)), 3)
+    return Rect(cx - sx / 2, cy - sy / 2, cx + sx / 2, cy + sy / 2)
+
+
+def generate_emc_maze(
+    seed: int,
+    rows: int,
+    cols: int,
+    widths: tuple[float, float] = (0.7, 1.6),
+    walls: tuple[float, float] = (0.05, 0.2),
+    rooms: tuple[int, int] = (1, 2),
+    pillar: bool = False,
+    exit_from: ExitFrom = "any",
+    heading_jitter_deg: float = 20.0,
+    loops: int = 0,
+    name: str | None = None,
+) -> Maze:
+    """An EMC-like maze (see the module docstring): rows × cols cells whose column widths and
+    row heights are drawn from ``widths`` (the clear width between walls, m), one or more rooms
+    (``rooms``, inclusive), the spawn inside the first one, wall segments of thicknesses drawn
+    from ``walls`` (m), one exit gap (``exit_from``: ``any``, ``room``, ``corridor``), an
+    optional pillar, ``loops`` extra walls removed. Deterministic per seed; ``ValueError`` for
+    options that cannot be met."""
+    return layout_emc_maze(
+        seed, rows, cols, widths, walls, rooms, pillar, exit_from, heading_jitter_deg, loops, name
+    ).maze()
+
+
+def generate_emc(seed: int, rows: int, cols: int, **options: Any) -> str:
+    """The text-grid file of :func:`generate_emc_maze` (no pillar; one wall thickness, the
+    range's thickest), with the command that makes it as a comment."""
+    layout = layout_emc_maze(seed, rows, cols, **options)
+    return layout.grid_yaml(emc_command(seed, rows, cols, **options))
+
+
+def emc_command(seed: int, rows: int, cols: int, **options: Any) -> str:
+    """The gen_maze command line that generates this EMC-like maze."""
+    flags = {"walls": "wall", "heading_jitter_deg": "heading-jitter"}
+    words = ["tools/gen_maze.py --emc", f"--rows {rows} --cols {cols} --seed {seed}"]
+    for key, value in options.items():
+        if key == "name":
+            continue
+        flag = "--" + flags.get(key, key).replace("_", "-")
+        if isinstance(value, bool):
+            words += [flag] if value else []
+        elif isinstance(value, tuple):
+            words.append(f"{flag} {'-'.join(f'{v:g}' for v in value)}")
+        else:
+            words.append(f"{flag} {value:g}" if isinstance(value, float) else f"{flag} {value}")
+    return "generated: " + " ".join(words)
+
+
 # --- the bundled mazes ------------------------------------------------------------------------
 
 # The EMC 2013-style maze, designed by hand: 8×8 cells of 1 m. The spawn (^) is at a corridor
@@ -218,8 +796,15 @@ BUNDLED_MARGIN_M = 0.5  # free border around the walls (room for the exit disc)
 MARKER_RADIUS_M = 0.06  # the grey spawn dot of emc2013.pgm
 
 
+# The bundled EMC-like maze (mazes/emc_rooms.*): seed and options of generate_emc_maze, picked
+# for a start room of about 2 x 4 m in a maze of about 7 x 7 m.
+EMC_ROOMS_SEED = 7
+EMC_ROOMS_OPTIONS: dict[str, Any] = {"rooms": (2, 2), "exit_from": "corridor", "loops": 1}
+
+
 def write_bundled(mazes_dir: Path) -> list[Path]:
-    """Rebuild mazes/emc2013.{yaml,pgm} and mazes/corridor_{left,right}.{yaml,pgm}."""
+    """Rebuild mazes/emc2013.{yaml,pgm}, mazes/corridor_{left,right}.{yaml,pgm} and
+    mazes/emc_rooms.{yaml,pgm}."""
     out = []
     emc = maze_from_grid(EMC2013_GRID, 1.0, 0.1, name="emc2013")
     out.append(
@@ -247,7 +832,31 @@ def write_bundled(mazes_dir: Path) -> list[Path]:
                 "Built by tools/gen_maze.py --bundled.",
             )
         )
+    rooms = layout_emc_maze(EMC_ROOMS_SEED, 5, 5, **EMC_ROOMS_OPTIONS, name="emc_rooms")
+    command = emc_command(EMC_ROOMS_SEED, 5, 5, **EMC_ROOMS_OPTIONS).removeprefix("generated: ")
+    out.append(
+        save_map(
+            rooms.maze(),
+            mazes_dir / "emc_rooms.yaml",
+            BUNDLED_RESOLUTION_M,
+            BUNDLED_MARGIN_M,
+            write_spawn=True,
+            comment="EMC-like maze, 7 x 7 m: a start room of 2.3 x 4.2 m, a second room,\n"
+            "corridors 0.7-1.6 m, walls 0.05-0.2 m thick, one loop, the exit off a corridor.\n"
+            f"Built by tools/gen_maze.py --bundled, as\n{command} --format map",
+        )
+    )
     return out
+
+
+def parse_range(text: str, kind: type = float) -> tuple[Any, Any]:
+    """``0.7-1.6`` (or one value ``1.0``) → (low, high)."""
+    lo, sep, hi = text.partition("-")
+    try:
+        low = kind(lo)
+        return low, kind(hi) if sep else low
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected LOW-HIGH or one value, got {text!r}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -257,13 +866,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rows", type=int, default=8)
     ap.add_argument("--cols", type=int, default=8)
     ap.add_argument("--cell", type=float, default=1.0, help="cell size, m")
-    ap.add_argument("--wall", type=float, default=0.1, help="wall thickness, m")
+    ap.add_argument("--wall", default=None, help="wall thickness, m (--emc: a range, 0.05-0.2)")
     ap.add_argument("--loops", type=int, default=0, help="extra walls removed")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--format", choices=("grid", "map"), default="grid")
     ap.add_argument("--resolution", type=float, default=BUNDLED_RESOLUTION_M, help="m/pixel (map)")
     ap.add_argument("-o", "--output", type=Path, help="output .yaml (map: a .pgm beside it)")
     ap.add_argument("--bundled", action="store_true", help="rebuild the bundled mazes/ files")
+    emc = ap.add_argument_group("EMC-like mazes (--emc)")
+    emc.add_argument("--emc", action="store_true", help="rooms, mixed widths and walls")
+    emc.add_argument("--widths", default="0.7-1.6", help="clear corridor widths, m (range)")
+    emc.add_argument("--rooms", default="1-2", help="how many rooms (range)")
+    emc.add_argument("--pillar", action="store_true", help="a pillar in the second room")
+    emc.add_argument("--exit-from", choices=("any", "room", "corridor"), default="any")
+    emc.add_argument("--heading-jitter", type=float, default=20.0, help="spawn heading ± deg")
     args = ap.parse_args(argv)
     if args.bundled:
         for p in write_bundled(ROOT / "mazes"):
@@ -271,20 +887,63 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.output is None:
         ap.error("-o PATH is required (or --bundled)")
-    if args.rows < 2 or args.cols < 2 or not 0 < args.wall < args.cell:
+    if args.emc:
+        return _main_emc(ap, args)
+    try:
+        wall = float(args.wall) if args.wall is not None else 0.1
+    except ValueError:
+        ap.error(f"--wall: expected a thickness in m, got {args.wall!r} (a range needs --emc)")
+    if args.rows < 2 or args.cols < 2 or not 0 < wall < args.cell:
         ap.error("need --rows, --cols >= 2 and 0 < --wall < --cell")
     args.output.parent.mkdir(parents=True, exist_ok=True)
     if args.format == "grid":
-        text = generate(args.rows, args.cols, args.cell, args.wall, args.loops, args.seed)
+        text = generate(args.rows, args.cols, args.cell, wall, args.loops, args.seed)
         args.output.write_text(text, encoding="utf-8")
     else:
-        maze = generate_maze(args.rows, args.cols, args.cell, args.wall, args.loops, args.seed)
+        maze = generate_maze(args.rows, args.cols, args.cell, wall, args.loops, args.seed)
         save_map(maze, args.output, args.resolution, max(args.cell / 2, args.resolution))
     print(args.output)
     return 0
 
 
-__all__ = ["Pose", "generate", "generate_grid", "generate_maze", "main", "write_bundled"]
+def _main_emc(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    try:
+        options: dict[str, Any] = {
+            "widths": parse_range(args.widths),
+            "walls": parse_range(args.wall or "0.05-0.2"),
+            "rooms": parse_range(args.rooms, int),
+            "pillar": args.pillar,
+            "exit_from": args.exit_from,
+            "heading_jitter_deg": args.heading_jitter,
+            "loops": args.loops,
+        }
+        if args.format == "grid" and args.pillar:
+            raise ValueError("a text grid cannot hold a pillar: use --format map")
+        layout = layout_emc_maze(args.seed, args.rows, args.cols, **options)
+    except (ValueError, argparse.ArgumentTypeError) as exc:
+        ap.error(str(exc))
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    if args.format == "grid":
+        args.output.write_text(generate_emc(args.seed, args.rows, args.cols, **options), "utf-8")
+    else:
+        save_map(layout.maze(), args.output, args.resolution, BUNDLED_MARGIN_M)
+    print(args.output)
+    return 0
+
+
+__all__ = [
+    "EmcLayout",
+    "EmcOptions",
+    "Pose",
+    "generate",
+    "generate_emc",
+    "generate_emc_maze",
+    "generate_grid",
+    "generate_maze",
+    "layout_emc_maze",
+    "main",
+    "write_bundled",
+]
 
 if __name__ == "__main__":
     raise SystemExit(main())
