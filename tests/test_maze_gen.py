@@ -1,4 +1,5 @@
-"""tools/gen_maze.py: deterministic per seed, solvable, spawn facing a corridor, both formats."""
+"""tools/gen_maze.py: deterministic per seed, solvable, spawn facing a corridor, both formats;
+EMC-like mazes (rooms, mixed widths and walls, pillars); the acceptance sets' mazes."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from pico_fsm.sim.textgrid import parse_grid, reachable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
 import gen_maze  # noqa: E402
+import maze_acceptance  # noqa: E402
 
 
 def test_same_seed_same_maze_other_seed_other_maze() -> None:
@@ -268,3 +270,48 @@ def test_cli_rejects_a_pillar_in_a_text_grid_and_a_wall_range_without_emc(
     with pytest.raises(SystemExit):
         gen_maze.main(["--wall", "0.05-0.2", "-o", out])
     assert "needs --emc" in capsys.readouterr().err
+
+
+# --- the EMC-like acceptance set (tools/maze_acceptance.py --kind emc) ------------------------
+
+
+def test_emc_acceptance_set_is_deterministic_and_as_issue_11_asks() -> None:
+    specs = maze_acceptance.pick_mazes(0, "emc")
+    assert specs == maze_acceptance.pick_mazes(0, "emc")
+    assert specs != maze_acceptance.pick_mazes(1, "emc")
+    assert [s.name for s in specs if s.bundled] == ["emc_rooms"]
+    generated = [s for s in specs if not s.bundled]
+    assert len(generated) == 20 and all(s.kind == "emc" for s in generated)
+    assert sum(1 for s in generated if s.emc and s.emc.pillar) == 5
+    assert sum(1 for s in generated if s.loops > 0) == 5
+    assert all(s.loops <= 2 for s in generated)
+    exits = set()
+    for s in generated:
+        assert s.emc is not None
+        assert 3 <= s.rows <= 6 and 3 <= s.cols <= 6
+        assert s.emc.widths == (0.7, 1.6) and s.emc.walls == (0.05, 0.2)
+        rooms = s.emc.rooms[0]
+        exits.add(s.emc.exit_from)
+        # The name gives the parameters.
+        want = (
+            f"emc_{s.rows}x{s.cols}_r{rooms}_p{int(s.emc.pillar)}"
+            f"_e{s.emc.exit_from[:4]}_l{s.loops}_s{s.seed}"
+        )
+        assert s.name == want
+        layout = gen_maze.layout_emc_maze(s.seed, s.rows, s.cols, loops=s.loops, **vars(s.emc))
+        assert len(layout.rooms) == rooms
+        maze = s.build()
+        assert maze.walls == layout.maze().walls and maze.name == s.name
+        sp = maze.spawn
+        assert math.isfinite(shortest_path_length(maze, (sp.x, sp.y), 0.2))
+    assert exits == {"room", "corridor"}
+
+
+def test_grid_acceptance_set_is_still_the_default() -> None:
+    grid = maze_acceptance.pick_mazes(0)
+    assert grid == maze_acceptance.pick_mazes(0, "grid")
+    assert [s.kind for s in grid] == ["bundled"] * 3 + ["grid"] * 20
+    known = maze_acceptance.MazeSpec(
+        "gen_3x3_c1.13_w0.129_l0_s316466", 3, 3, 1.13, 0.129, 0, 316466
+    )
+    assert known in grid  # as issue 6's set was picked

@@ -1,12 +1,18 @@
-"""Issue 6's acceptance: PICO gets out of whole mazes, laser noise and dust on.
+"""Issues 6 and 11's acceptance: PICO gets out of whole mazes, laser noise and dust on.
 
-The bundled ``emc2013`` and the two corridor-challenge mazes, plus 20 mazes of
-``tools/gen_maze.py`` (rows and columns 3–7, cell 0.8–1.2 m, walls 0.05–0.15 m, 5 with loops)
-drawn deterministically from ``--pick-seed``; each run for every seed of ``--seeds``. Target:
->= 95% exit and zero collisions over all runs.
+``--kind grid`` (the default): the bundled ``emc2013`` and the two corridor-challenge mazes, plus
+20 mazes of ``tools/gen_maze.py`` (rows and columns 3–7, cell 0.8–1.2 m, walls 0.05–0.15 m, 5
+with loops). ``--kind emc``: the bundled ``emc_rooms`` plus 20 EMC-like mazes of
+``gen_maze.py --emc`` (rows and columns 3–6, clear widths 0.7–1.6 m per column and row, walls
+0.05–0.2 m per segment, 1–2 rooms, 5 with a pillar, 5 with 1–2 loops, the exit from the second
+room or from a corridor); their names give the parameters
+(``emc_<rows>x<cols>_r<rooms>_p<pillar 0/1>_e<room|corr>_l<loops>_s<seed>``). The generated
+mazes are drawn deterministically from ``--pick-seed``; each is run for every seed of
+``--seeds``. Target: >= 95% exit and zero collisions over all runs.
 
-    .venv/bin/python tools/maze_acceptance.py [--jobs 2] [--json] [--seeds 0-2] [--max-time S]
-                                              [--only NAME...] [--set KEY=VALUE]... [--replay]
+    .venv/bin/python tools/maze_acceptance.py [--kind grid|emc] [--jobs 2] [--json] [--seeds 0-2]
+                                              [--max-time S] [--only NAME...] [--set KEY=VALUE]...
+                                              [--replay]
 
 Prints one row per run (maze, seed, solved, reason, sim time, distance, shortest path — the
 maze's graph distance from spawn to exit, along the corridors' middles —, exploration ratio =
@@ -24,9 +30,9 @@ import argparse
 import json
 import sys
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -34,7 +40,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
-from gen_maze import generate_maze  # noqa: E402
+from gen_maze import EmcOptions, generate_emc_maze, generate_maze, layout_emc_maze  # noqa: E402
 
 from pico_fsm.config import Override, parse_override  # noqa: E402
 from pico_fsm.run import Episode, Session, run_episode  # noqa: E402
@@ -48,12 +54,21 @@ CELL_M = (0.8, 1.2)
 WALL_M = (0.05, 0.15)
 LOOPS = (1, 3)  # walls removed in a maze with loops, inclusive
 TARGET_EXIT = 0.95
+# The EMC-like set (--kind emc).
+EMC_BUNDLED = ("emc_rooms",)
+EMC_ROWS_COLS = (3, 6)  # inclusive
+EMC_PILLAR_ROWS_COLS = (5, 6)  # inclusive: room for two rooms, one with the pillar
+EMC_WIDTHS_M = (0.7, 1.6)  # clear corridor widths
+EMC_WALLS_M = (0.05, 0.2)
+EMC_LOOPS = (1, 2)  # inclusive
+Kind = Literal["grid", "emc"]
 SENSORS_ON = ("robot.noise.enabled=true",)  # noise and dust are on by default; make it explicit
 
 
 @dataclass(frozen=True)
 class MazeSpec:
-    """A maze of the acceptance set: a bundled file, or gen_maze parameters."""
+    """A maze of the acceptance set: a bundled file (``rows == 0``), gen_maze's grid parameters
+    (``cell_m``, ``wall_m``), or with ``emc`` an EMC-like maze of ``generate_emc_maze``."""
 
     name: str
     rows: int = 0
@@ -62,18 +77,74 @@ class MazeSpec:
     wall_m: float = 0.0
     loops: int = 0
     seed: int = 0
+    emc: EmcOptions | None = None
 
     @property
     def bundled(self) -> bool:
         return self.rows == 0
 
+    @property
+    def kind(self) -> Literal["bundled", "grid", "emc"]:
+        return "bundled" if self.bundled else ("grid" if self.emc is None else "emc")
+
     def build(self) -> Maze:
         if self.bundled:
             return load_maze(ROOT / "mazes" / f"{self.name}.yaml")
+        if self.emc is not None:
+            return generate_emc_maze(
+                self.seed,
+                self.rows,
+                self.cols,
+                loops=self.loops,
+                name=self.name,
+                **asdict(self.emc),
+            )
         return generate_maze(self.rows, self.cols, self.cell_m, self.wall_m, self.loops, self.seed)
 
 
-def pick_mazes(pick_seed: int = 0) -> list[MazeSpec]:
+def pick_mazes(pick_seed: int = 0, kind: Kind = "grid") -> list[MazeSpec]:
+    """The acceptance set of ``kind``: ``grid`` (:func:`pick_grid_mazes`) or ``emc``
+    (:func:`pick_emc_mazes`)."""
+    return pick_emc_mazes(pick_seed) if kind == "emc" else pick_grid_mazes(pick_seed)
+
+
+def pick_emc_mazes(pick_seed: int = 0) -> list[MazeSpec]:
+    """The bundled emc_rooms and 20 EMC-like mazes: every fourth from the first has a pillar
+    (and two rooms), every fourth from the second 1–2 loops; a maze with two rooms leaves by
+    the second room or by a corridor, one with one room by a corridor."""
+    rng = np.random.default_rng(pick_seed)
+    specs = [MazeSpec(name) for name in EMC_BUNDLED]
+    while len(specs) < 1 + GENERATED:
+        i = len(specs) - 1
+        pillar = i % 4 == 0
+        low, high = EMC_PILLAR_ROWS_COLS if pillar else EMC_ROWS_COLS
+        rows, cols = (int(v) for v in rng.integers(low, high + 1, size=2))
+        rooms = 2 if pillar else int(rng.integers(1, 3))
+        if max(rows, cols) < 5:  # two rooms that do not touch need 5 cells one way
+            rooms = 1
+        exit_from = "room" if rooms == 2 and rng.integers(2) else "corridor"
+        loops = int(rng.integers(EMC_LOOPS[0], EMC_LOOPS[1] + 1)) if i % 4 == 1 else 0
+        seed = int(rng.integers(1_000_000))
+        options = EmcOptions(EMC_WIDTHS_M, EMC_WALLS_M, (rooms, rooms), pillar, exit_from)
+        name = f"emc_{rows}x{cols}_r{rooms}_p{int(pillar)}_e{exit_from[:4]}_l{loops}_s{seed}"
+        spec = MazeSpec(name, rows, cols, loops=loops, seed=seed, emc=options)
+        if _has_its_rooms(spec):  # else draw again: the name must say what the maze is
+            specs.append(spec)
+    return specs
+
+
+def _has_its_rooms(spec: MazeSpec) -> bool:
+    assert spec.emc is not None
+    try:
+        layout = layout_emc_maze(
+            spec.seed, spec.rows, spec.cols, loops=spec.loops, **asdict(spec.emc)
+        )
+    except ValueError:
+        return False
+    return len(layout.rooms) == spec.emc.rooms[0]
+
+
+def pick_grid_mazes(pick_seed: int = 0) -> list[MazeSpec]:
     """The 3 bundled mazes and the 20 generated ones (the first WITH_LOOPS have loops)."""
     rng = np.random.default_rng(pick_seed)
     specs = [MazeSpec(name) for name in BUNDLED]
@@ -333,13 +404,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", default="0-2", help="e.g. 0-2 or 0,3")
     ap.add_argument("--max-time", type=float, default=None, help="simulated s per run")
     ap.add_argument("--pick-seed", type=int, default=0, help="which 20 generated mazes")
+    ap.add_argument(
+        "--kind", choices=("grid", "emc"), default="grid", help="uniform grids or EMC-like mazes"
+    )
     ap.add_argument("--only", nargs="*", default=None, help="maze names (or prefixes) to run")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument(
         "--replay", action="store_true", help="also drive each exited run's solution again"
     )
     args = ap.parse_args(argv)
-    specs = pick_mazes(args.pick_seed)
+    specs = pick_mazes(args.pick_seed, args.kind)
     if args.only:
         specs = [s for s in specs if any(s.name.startswith(o) for o in args.only)]
     jobs = [(s, seed) for s in specs for seed in parse_seeds(args.seeds)]
