@@ -3,6 +3,10 @@
 A scenario (``mazes/scenarios/*.yaml``) is a small text-grid maze, a spawn, the choice to take at
 the crossing, sensor settings and expectations. It is run once per corridor width and seed; the
 grid's cell is ``width + wall_thickness``, so the same drawing serves 0.8, 1.0 and 1.2 m.
+``maze.column_scale`` / ``maze.row_scale`` (one multiple of the width per column / row, top row
+first) give corridors of different widths in one maze: each column is then
+``width × scale + wall_thickness`` wide, e.g. ``column_scale: [0.5, 1, 0.5]`` at 1.4 m makes
+0.7 m side branches off a 1.4 m stem.
 
     name: t_crossing_left
     maze: {grid: "...", wall_thickness_m: 0.1}
@@ -29,7 +33,7 @@ from pico_fsm.errors import InputError
 from pico_fsm.messages import Pose
 from pico_fsm.paths import MACHINES_DIR, SCENARIOS_DIR
 from pico_fsm.sim.maze import Maze
-from pico_fsm.sim.textgrid import grid_location, maze_from_grid, parse_grid
+from pico_fsm.sim.textgrid import CellGeometry, grid_location, maze_from_grid, parse_grid
 
 Choice = Literal["left", "right", "ahead", "back"]
 
@@ -48,8 +52,13 @@ STRATEGY_KEY = "decision_making.states.AtCrossing.on_enter.choose_direction.para
 
 @dataclass(frozen=True)
 class ScenarioMaze:
+    """The drawing; every column (row) is ``width × scale + wall_thickness_m`` grid line to grid
+    line for the case's corridor width, scale 1 where no list is given."""
+
     grid: str
     wall_thickness_m: float = field(default=0.1, metadata={"min": 0.01})
+    column_scale: tuple[float, ...] | None = None  # multiples of the width, left column first
+    row_scale: tuple[float, ...] | None = None  # multiples of the width, top row first
 
 
 @dataclass(frozen=True)
@@ -162,9 +171,37 @@ def load_scenario(path: str | Path) -> Scenario:
     for width in scenario.widths_m:
         if width <= 2 * 0.2:
             raise doc.error(("widths_m",), f"corridor width {width} m is too narrow for PICO")
+    _check_scales(doc, scenario)
+    for width in scenario.widths_m:
         maze_for(scenario, width)  # grid errors point into the file
     _check_states(doc, scenario)
     return scenario
+
+
+def _check_scales(doc: Doc, scenario: Scenario) -> None:
+    """column_scale / row_scale: one value per column / row, no corridor narrower than PICO."""
+    m = scenario.maze
+    if m.column_scale is None and m.row_scale is None:
+        return
+    grid = parse_grid(m.grid, scenario.file or scenario.name, *scenario.grid_at)
+    for key, scales, count, what in (
+        ("column_scale", m.column_scale, grid.cols, "columns"),
+        ("row_scale", m.row_scale, grid.rows, "rows"),
+    ):
+        if scales is None:
+            continue
+        if len(scales) != count:
+            raise doc.error(
+                ("maze", key), f"{key} has {len(scales)} values but the grid has {count} {what}"
+            )
+        for i, scale in enumerate(scales):
+            for width in scenario.widths_m:
+                if not width * scale > 2 * 0.2:
+                    raise doc.error(
+                        ("maze", key, i),
+                        f"{key}[{i}] = {scale}: the {width:g} m corridor becomes "
+                        f"{width * scale:g} m, too narrow for PICO",
+                    )
 
 
 def _check_states(doc: Doc, scenario: Scenario) -> None:
@@ -207,18 +244,51 @@ def cases(scenarios: Iterable[Scenario], seeds: Iterable[int] | None = None) -> 
 # -- running ---------------------------------------------------------------------------------
 
 
+def _sizes(scales: tuple[float, ...] | None, width_m: float, wall_m: float) -> list[float] | None:
+    return None if scales is None else [width_m * s + wall_m for s in scales]
+
+
 def maze_for(scenario: Scenario, width_m: float) -> Maze:
-    wall = scenario.maze.wall_thickness_m
+    m = scenario.maze
+    wall = m.wall_thickness_m
     line, col = scenario.grid_at
     return maze_from_grid(
-        scenario.maze.grid,
+        m.grid,
         width_m + wall,
         wall,
         name=scenario.name,
         source=scenario.file or scenario.name,
         first_line=line,
         first_col=col,
+        column_widths_m=_sizes(m.column_scale, width_m, wall),
+        row_heights_m=_sizes(m.row_scale, width_m, wall),
     )
+
+
+def geometry_for(scenario: Scenario, width_m: float) -> CellGeometry:
+    """Where the grid lines of the scenario's maze are at corridor width ``width_m``."""
+    m = scenario.maze
+    grid = parse_grid(m.grid)
+    return CellGeometry.of(
+        grid.rows,
+        grid.cols,
+        width_m + m.wall_thickness_m,
+        _sizes(m.column_scale, width_m, m.wall_thickness_m),
+        _sizes(m.row_scale, width_m, m.wall_thickness_m),
+    )
+
+
+def start_width(scenario: Scenario, width_m: float, spawn: Pose) -> float:
+    """The clear width (m) of the corridor the spawn marker's cell is in, across its heading:
+    ``width_m`` without scales, else its column's (heading along y) or row's (along x)."""
+    m = scenario.maze
+    along_x = abs(math.cos(spawn.yaw)) > abs(math.sin(spawn.yaw))
+    scales = m.row_scale if along_x else m.column_scale
+    cell = geometry_for(scenario, width_m).cell_at(spawn.x, spawn.y)
+    if scales is None or cell is None:
+        return width_m
+    row, col = cell
+    return width_m * scales[row if along_x else col]
 
 
 def spawn_pose(maze: Maze, offset: SpawnOffset, width_m: float) -> Pose:
@@ -250,7 +320,8 @@ def run_case(case: Case, extra: list[Override] = ()) -> tuple[CaseResult, Any]: 
 
     sc = case.scenario
     maze = maze_for(sc, case.width_m)  # its spawn is the marker: the centre line to judge by
-    started = replace(maze, spawn=spawn_pose(maze, sc.spawn, case.width_m))
+    width = start_width(sc, case.width_m, maze.spawn)
+    started = replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
     session = Session.build(started, seed=case.seed, overrides=[*overrides_for(case), *extra])
     episode = run_episode(session)
     failures = judge(case, maze, episode)
@@ -304,9 +375,7 @@ def _is_subsequence(wanted: Iterable[str], seen: list[str]) -> bool:
 
 
 def _exit_disc(maze: Maze, case: Case, cell: tuple[int, int]) -> Any:
-    size = case.width_m + case.scenario.maze.wall_thickness_m
-    rows = parse_grid(case.scenario.maze.grid).rows
-    cx, cy = (cell[1] + 0.5) * size, (rows - cell[0] - 0.5) * size
+    cx, cy = geometry_for(case.scenario, case.width_m).centre(*cell)
     return min(maze.exits, key=lambda d: (d.x - cx) ** 2 + (d.y - cy) ** 2)
 
 

@@ -1,4 +1,5 @@
-"""Micromouse-style text grids: walls where drawn, start markers, exits from gaps, errors."""
+"""Micromouse-style text grids: walls where drawn, start markers, exits from gaps, errors; mixed
+cell sizes, also as a scenario's column_scale / row_scale."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from pico_fsm.errors import InputError
+from pico_fsm.scenarios import SpawnOffset, load_scenario, maze_for, spawn_pose, start_width
 from pico_fsm.sim.maze import load_maze
 from pico_fsm.sim.textgrid import maze_from_grid, parse_grid
 
@@ -239,3 +241,68 @@ def test_yaml_grid_size_list_errors_point_at_the_key(
     loc = info.value.location
     assert (loc.file, loc.line) == (str(p), line)
     assert str(info.value).startswith(f"{p}:{line}:")
+
+
+# --- scenario mazes: column_scale / row_scale (pico_fsm/scenarios.py) -------------------------
+
+
+def _scenario_file(tmp_path: Path, maze_keys: str, widths: str = "[1.4]") -> Path:
+    p = tmp_path / "s.yaml"
+    body = "".join(f"    {line}\n" for line in T_BRANCH.rstrip("\n").split("\n"))
+    p.write_text(
+        "name: t_branch\n"
+        "maze:\n"
+        "  wall_thickness_m: 0.1\n"
+        f"{maze_keys}"
+        "  grid: |\n"
+        f"{body}"
+        f"widths_m: {widths}\n"
+        "expect: {no_contact: true}\n",
+        "utf-8",
+    )
+    return p
+
+
+def test_scenario_scales_make_a_narrow_branch_off_a_wide_stem(tmp_path: Path) -> None:
+    sc = load_scenario(
+        _scenario_file(tmp_path, "  column_scale: [0.5, 1, 0.5]\n  row_scale: [0.5, 1]\n")
+    )
+    maze = maze_for(sc, 1.4)
+    # As the explicit sizes 0.8, 1.5, 0.8 / 0.8, 1.5: stem walls at x = 0.8 and 2.3 (1.4 m
+    # clear), the branch between y = 1.5 and 2.3 (0.7 m clear).
+    same = maze_from_grid(
+        T_BRANCH, 1.0, 0.1, column_widths_m=[0.8, 1.5, 0.8], row_heights_m=[0.8, 1.5]
+    )
+    assert len(maze.walls) == len(same.walls)
+    for a, b in zip(maze.walls, same.walls, strict=True):
+        assert (a.x0, a.y0, a.x1, a.y1) == pytest.approx((b.x0, b.y0, b.x1, b.y1))
+    assert maze.in_wall(0.8 + 0.04, 0.7) and not maze.in_wall(0.8 + 0.06, 0.7)
+    assert maze.in_wall(0.4, 1.5 + 0.04) and not maze.in_wall(0.4, 1.5 + 0.06)
+    assert (maze.spawn.x, maze.spawn.y) == pytest.approx((1.55, 0.75))
+    # PICO 0.3 m from the right wall of the 1.4 m stem (heading up: its column's width).
+    width = start_width(sc, 1.4, maze.spawn)
+    assert width == pytest.approx(1.4)
+    s = spawn_pose(maze, SpawnOffset(wall_distance_m=0.3), width)
+    assert s.x == pytest.approx(2.3 - 0.05 - 0.3)
+
+
+def test_scenario_without_scales_keeps_the_uniform_cells(tmp_path: Path) -> None:
+    sc = load_scenario(_scenario_file(tmp_path, "", "[0.8, 1.2]"))
+    for width in (0.8, 1.2):
+        assert maze_for(sc, width).walls == maze_from_grid(T_BRANCH, width + 0.1, 0.1).walls
+
+
+@pytest.mark.parametrize(
+    ("keys", "line", "message"),
+    [
+        ("  column_scale: [1, 1]\n", 4, "column_scale has 2 values but the grid has 3 columns"),
+        ("  row_scale: [0.2, 1]\n", 4, r"row_scale\[0\] = 0.2: the 1.4 m corridor becomes 0.28 m"),
+    ],
+)
+def test_scenario_scale_errors_point_at_the_key(
+    tmp_path: Path, keys: str, line: int, message: str
+) -> None:
+    p = _scenario_file(tmp_path, keys)
+    with pytest.raises(InputError, match=message) as info:
+        load_scenario(p)
+    assert (info.value.location.file, info.value.location.line) == (str(p), line)
