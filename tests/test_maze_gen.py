@@ -3,6 +3,7 @@ EMC-like mazes (rooms, mixed widths and walls, pillars); the acceptance sets' ma
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 from pathlib import Path
@@ -315,3 +316,10 @@ def test_grid_acceptance_set_is_still_the_default() -> None:
         "gen_3x3_c1.13_w0.129_l0_s316466", 3, 3, 1.13, 0.129, 0, 316466
     )
     assert known in grid  # as issue 6's set was picked
+
+
+def test_acceptance_cli_runs_the_emc_kind(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["--kind", "emc", "--only", "emc_rooms", "--seeds", "0", "--max-time", "1", "--json"]
+    assert maze_acceptance.main(argv) in (0, 1)
+    out = json.loads(capsys.readouterr().out)
+    assert [(r["maze"], r["seed"], r["error"]) for r in out["runs"]] == [("emc_rooms", 0, None)]
