@@ -34,11 +34,13 @@ patterns:
   # ±55° clears the ends of the gap in the outer wall once PICO is within 0.35 w of its outer
   # face, i.e. in the mouth itself; inside the maze a side wall at w/2 is seen at 55° within
   # 0.61 w and a crossing's far corners at ±45° within 0.71 w, so neither looks like this.
+  # In metres, not widths: a room of 4 × 4 m (5.7 m across) or a wide crossing must never look
+  # like the outside, whatever the corridors' width.
   - name: open_space
     openings: [ahead, back]
     crossing: false
     match:
-      - {free: [-55, 55], beyond: 2.0, fraction: 0.98}
+      - {free: [-55, 55], beyond_m: 6.5, fraction: 0.98}
 
   - name: corridor
     code: [3, 0, 1, 0]

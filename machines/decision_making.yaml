@@ -5,7 +5,8 @@
 #
 # Retune one value for a run with --set, e.g.
 #   --set decision_making.states.AtCrossing.on_enter.choose_direction.params.strategy=left_first
-#   --set decision_making.transitions.TimeLimit.conditions.time_limit.params.max_time_s=300
+#   --set decision_making.transitions.GiveUp.unless.retries_left.params.max_count=1
+# The time limit is the run's (machines/run.yaml's run.episode.max_time_s, or --max-time).
 #
 # Guard order (docs/machines.md): transitions on DriveSafe here preempt Drive Safe's own;
 # '*' transitions (every non-final state) come first of all.
@@ -63,14 +64,26 @@ states:
     on_enter: [record_crossing, mark_crossing, turn_back, start_turn]
 
   - name: Exit
-    description: Open space — finished; drive straight on out of the maze's mouth.
+    description: >-
+      Open space — drive straight on out of the maze's mouth (the simulator says when PICO is
+      out); walls in view again: the belief was wrong, back to exploring.
     drive: 1
-    outcome: exit
     controller: drive_out
     params:
       speed_mps: 0.2
       stop_distance_m: 0.3      # anything this near ahead: stop (the belief was wrong)
       view_deg: 30.0
+
+  - name: BackOff
+    description: No progress — creep back and decide again (a bounded number of times).
+    drive: 1
+    controller: back_off
+    params:
+      speed_mps: 0.1            # blind backwards (the laser sees 270° ahead): 1 s, 10 cm
+      angular_rps: 0.4          # turning away from the nearest thing seen
+    on_enter:
+      - {name: count, params: {counter: back_offs}}
+      - restart_progress
   - name: Stuck
     description: No odometry progress for too long.
     drive: 0
@@ -84,16 +97,26 @@ transitions:
   - name: TimeLimit
     source: '*'
     dest: TimedOut
-    conditions:
-      - name: time_limit
-        params: {max_time_s: 600.0}
+    conditions: [time_limit]  # the run's limit (run.episode.max_time_s / --max-time)
 
+  # No progress: back off and decide again, up to max_count times; then give up (Stuck).
   - name: NoProgress
     source: '*'
-    dest: Stuck
+    dest: BackOff
     conditions:
       - name: stuck
         params: {window_s: 5.0, min_progress_m: 0.05, min_turn_deg: 10.0}
+  - name: GiveUp
+    source: BackOff
+    dest: Stuck
+    unless:
+      - name: retries_left
+        params: {counter: back_offs, max_count: 3}
+  - name: BackedOff
+    source: BackOff
+    dest: DriveSafe
+    conditions:
+      - {name: time_in_state_over, params: {seconds: 1.0}}
 
   - name: OpenSpace
     source: DriveSafe
@@ -101,6 +124,14 @@ transitions:
     conditions:
       - name: open_space
         params: {pattern: open_space}
+
+  # Walls ahead again: not the outside after all (a room, a wide crossing): explore on.
+  - name: WallsAgain
+    source: Exit
+    dest: DriveSafe
+    unless:
+      - name: sees_open_space
+        params: {view_deg: 45.0, beyond_m: 6.5, fraction: 0.8}
 
   - name: DeadEnd
     source: DriveSafe

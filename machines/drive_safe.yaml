@@ -77,6 +77,31 @@ states:
       axis_guard_deg: 12.0
       axis_gain: 2.0
 
+  - name: Room
+    description: >-
+      An open area — walls in view, but no corridor pair and no crossing pattern: follow the wall
+      on the strategy's side past every mouth, into each corridor in turn (the Mapper keeps the
+      room as one node whose branches are its mouths).
+    drive: 1
+    controller: follow_wall
+    params:
+      side: right                # the strategy's side: right for right_first, left for left_first
+      distance_m: 0.45           # laser to the followed wall
+      beta: 2.0                  # 1/m: the seed's exponential decay towards that distance
+      gain: 2.0                  # 1/s
+      speed_mps: 0.2
+      max_angular_rps: 0.8
+      max_heading_deg: 35.0
+      slow_down: 0.6
+      wall_from_deg: 15.0        # the followed wall: the nearest range this far off ahead ...
+      wall_to_deg: 135.0         # ... up to here, on the side
+      lost_beyond_m: 1.2         # no wall that near on the side: straight on along the axis
+      front_half_deg: 20.0       # a wall within front_turn_m in ±this ahead: turn on the spot
+      front_turn_m: 0.6
+      turn_rps: 0.6
+      axis_gain: 2.0
+    on_enter: [enter_room]
+
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
     drive: 1
@@ -90,7 +115,7 @@ states:
 
 transitions:
   - name: ToSafety
-    source: [Normal, EnterCrossing, ExitCrossing]
+    source: [Normal, EnterCrossing, ExitCrossing, Room]
     dest: Safety
     conditions:
       - name: wall_too_close
@@ -108,6 +133,7 @@ transitions:
     before:  # the width of the corridor PICO leaves, for one-wall centring in the crossing
       - name: remember_width
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, side_window_deg: 50.0}
+      - mark_entry  # where the corridor ended: crossing_unresolved, a room's mouth
 
   - name: BetweenWalls
     source: [EnterCrossing, ExitCrossing]
@@ -124,6 +150,26 @@ transitions:
     conditions:
       - name: away_from_crossing
         params: {widths: 0.75}  # × the remembered corridor width from the last crossing centre
+    before: [mark_entry]
+
+  # No crossing centre where one should long have been: an open area (a room), or a crossing
+  # too wide for the remembered width. Follow the wall instead.
+  - name: InRoom
+    source: EnterCrossing
+    dest: Room
+    conditions:
+      - name: crossing_unresolved
+        params: {widths: 1.3, min_distance_m: 1.0, max_time_s: 15.0}
+
+  # A wall pair again: a corridor leaves the room here. Any width: the remembered one is the
+  # last corridor's, not this one's.
+  - name: RoomMouth
+    source: Room
+    dest: Normal
+    conditions:
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+    before: [leave_room, measure_width]
 
   # Safety returns to the state it interrupted, once every minimum is beyond the release distance
   # (in a corridor narrower than 2 × 0.35 m: beyond middle_share of its half width, >= 0.31 m).
@@ -144,4 +190,10 @@ transitions:
     dest: ExitCrossing
     conditions:
       - {name: came_from, params: {state: ExitCrossing}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}
+  - name: SafeToRoom
+    source: Safety
+    dest: Room
+    conditions:
+      - {name: came_from, params: {state: Room}}
       - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}

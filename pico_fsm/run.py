@@ -217,6 +217,9 @@ def run_episode(
     start = last_progress = clock()
     pipeline.reset()
     behaviour.reset()
+    pico = getattr(behaviour, "pico", None)
+    if pico is not None:  # one limit: Decision Making's TimeLimit reads the run's
+        pico.memory.time_limit_s = limit
     try:
         while True:
             t0 = clock()

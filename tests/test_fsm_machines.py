@@ -83,8 +83,8 @@ class Scenes:
         )
 
     # Open space: nothing near anywhere in front or beside.
-    def open_space(self) -> Percept:
-        return self.percept([], [])
+    def open_space(self) -> Percept:  # out of the maze: the Hokuyo's 30 m everywhere
+        return self.percept([], [(-135, 135, 30.0)])
 
 
 def run(b: Behaviour, percepts: list[Percept]) -> list[str]:
@@ -116,7 +116,7 @@ def test_bundled_machines_are_valid_and_drive_safe_is_included() -> None:
         "TimedOut",
     } <= names
     assert b.spec.drive_of(("DriveSafe", "ExitCrossing")) == 2
-    assert "drive_safe.yaml:92 Normal→Safety" in b.declared_transitions()
+    assert "drive_safe.yaml:117 Normal→Safety" in b.declared_transitions()
     assert set(b.transition_counts) == set(b.declared_transitions())
 
 
@@ -190,7 +190,7 @@ def test_wall_too_close_from_each_drive_safe_state_goes_to_safety_and_back(
     b.step(close)
     assert b.state == f"DriveSafe_{state}"  # back to the state Safety interrupted
     assert b.states_visited[-2:] == ["DriveSafe_Safety", f"DriveSafe_{state}"]
-    assert b.transition_counts[f"drive_safe.yaml:92 {state}→Safety"] == 1
+    assert b.transition_counts[f"drive_safe.yaml:117 {state}→Safety"] == 1
 
 
 def test_dead_end_turns_back(behaviour: Behaviour) -> None:
@@ -216,15 +216,18 @@ def test_dead_end_turns_back(behaviour: Behaviour) -> None:
     ]
 
 
-def test_open_space_is_the_exit(behaviour: Behaviour) -> None:
+def test_open_space_is_the_exit_until_walls_come_into_view_again(behaviour: Behaviour) -> None:
     s, b = Scenes(), behaviour
     run(b, [s.corridor(), s.open_space()])
-    assert b.finished == "exit" and b.state == "Exit" and b.drive == 1
-    # Finished by PICO's own belief, it drives on straight out of the mouth (the simulator's
-    # exit disc lies beyond the gap) ...
+    assert b.state == "Exit" and b.drive == 1
+    # By PICO's own belief it drives on straight out of the mouth (the simulator says when it
+    # is out: the exit disc beyond the gap) ...
     twist = b.step(s.open_space())
     assert twist.linear_x > 0.0 and twist.angular_z == 0.0
-    assert b.state == "Exit"  # ... and no transition fires any more
+    assert b.state == "Exit" and b.finished is None
+    # ... but walls ahead again: it was a room or a wide crossing: explore on.
+    b.step(s.corridor())
+    assert b.state.startswith("DriveSafe")
 
 
 def test_no_progress_is_stuck_and_the_time_limit_times_out(behaviour: Behaviour) -> None:
@@ -235,13 +238,32 @@ def test_no_progress_is_stuck_and_the_time_limit_times_out(behaviour: Behaviour)
         b.step(
             s.percept([(90.0, WALL), (-90.0, WALL)], [(-135, -30, WALL), (30, 135, WALL)], dt=1.0)
         )
-    assert b.finished == "stuck" and b.state == "Stuck"
+    assert b.state == "BackOff" and b.pico.command.linear_x < 0.0  # decide again, first
+    assert b.pico.memory.counts["back_offs"] == 1
     b.reset()
     s = Scenes()
+    b.pico.memory.time_limit_s = 30.0  # the run's limit, as run_episode sets it
     b.step(s.corridor())
-    s.t = 600.0
+    s.t = 30.0
     b.step(s.corridor())
     assert b.finished == "timeout" and b.state == "TimedOut"
+
+
+def test_no_progress_backs_off_a_bounded_number_of_times_then_is_stuck() -> None:
+    key = "decision_making.transitions.GiveUp.unless.retries_left.params.max_count"
+    b = Behaviour.load(overrides=[parse_override(f"{key}=1")])
+    s = Scenes()
+    b.step(s.corridor())
+    seen = []
+    for _ in range(30):  # the same odometry, 1 s a tick: never any progress
+        s.x -= 0.005
+        b.step(
+            s.percept([(90.0, WALL), (-90.0, WALL)], [(-135, -30, WALL), (30, 135, WALL)], dt=1.0)
+        )
+        seen.append(b.state)
+    assert b.states_visited.count("BackOff") == 2 and "BackOff" in seen
+    assert b.finished == "stuck" and b.state == "Stuck"
+    assert b.pico.memory.counts["back_offs"] == 2
 
 
 def test_retune_with_set_moves_the_transition_to_another_observation() -> None:

@@ -1,8 +1,8 @@
 name: no_progress
 description: >-
   Stuck detection (Decision Making's NoProgress): with a progress requirement PICO cannot meet
-  (100 m and a full turn within 1 s), the run ends in Stuck after the window, whatever state
-  PICO is in, long before it reaches the exit.
+  (100 m and a full turn within 1 s), PICO backs off and decides again after each window, up to
+  NoProgress's max_count (3) times, then the run ends in Stuck, long before it reaches the exit.
 maze:
   wall_thickness_m: 0.1
   grid: |
@@ -22,6 +22,6 @@ set:
   - decision_making.transitions.NoProgress.conditions.stuck.params.min_progress_m=100.0
   - decision_making.transitions.NoProgress.conditions.stuck.params.min_turn_deg=360.0
 expect:
-  states: [DriveSafe_Normal, Stuck]
+  states: [DriveSafe_Normal, BackOff, DriveSafe_Normal, BackOff, Stuck]
   no_contact: true
-  time_limit_s: 10
+  time_limit_s: 15

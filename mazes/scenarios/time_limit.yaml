@@ -1,7 +1,8 @@
 name: time_limit
 description: >-
-  The overall time limit (Decision Making's TimeLimit, here 3 s of simulated time instead of
-  600 s) ends the run in TimedOut, whatever state PICO is in, long before it reaches the exit.
+  The run's time limit (run.episode.max_time_s, here 3 s of simulated time instead of 600 s:
+  Decision Making's TimeLimit reads it, one limit in one place) ends the run in TimedOut,
+  whatever state PICO is in, long before it reaches the exit.
 maze:
   wall_thickness_m: 0.1
   grid: |
@@ -17,7 +18,7 @@ maze:
 widths_m: [0.8, 1.0, 1.2]
 seeds: [0, 1, 2, 3, 4]
 set:
-  - decision_making.transitions.TimeLimit.conditions.time_limit.params.max_time_s=3.0
+  - run.episode.max_time_s=3.0
 expect:
   states: [DriveSafe_Normal, TimedOut]
   no_contact: true

@@ -222,3 +222,62 @@ CROSSING_XY = "crossing_xy"  # memory.extra: odometry position of the last cross
 def mark_crossing(pico: Pico) -> None:
     """Store the odometry position of this crossing centre (``away_from_crossing`` reads it)."""
     pico.memory.extra[CROSSING_XY] = _odometry(pico)[0]
+
+
+ENTRY_XY = "entry_xy"  # memory.extra: where Enter Crossing began (the corridor's end), m
+ENTRY_T = "entry_t"  # ... and when, s
+
+
+@action("mark_entry")
+def mark_entry(pico: Pico) -> None:
+    """Store where and when PICO left the corridor for a crossing (``crossing_unresolved`` and
+    the room's entry mouth read it)."""
+    pico.memory.extra[ENTRY_XY] = _odometry(pico)[0]
+    pico.memory.extra[ENTRY_T] = pico.t
+
+
+@action("enter_room")
+def enter_room(pico: Pico) -> None:
+    """In a room: tell the Mapper (entered where Enter Crossing began: the room's mouth)."""
+    mapper = pico.mapper
+    if mapper is not None and hasattr(mapper, "enter_room"):
+        mapper.enter_room(pico.memory.extra.get(ENTRY_XY, _odometry(pico)[0]))
+
+
+@action("leave_room")
+def leave_room(pico: Pico) -> None:
+    """Out of the room into a corridor (a wall pair again): tell the Mapper which mouth."""
+    mapper = pico.mapper
+    if mapper is not None and hasattr(mapper, "leave_room"):
+        mapper.leave_room(_odometry(pico)[0])
+
+
+@action("count")
+def count(pico: Pico, counter: str = "back_offs") -> None:
+    """Add one to ``memory.counts[counter]`` (``retries_left`` bounds it)."""
+    pico.memory.counts[counter] = pico.memory.counts.get(counter, 0) + 1
+
+
+@action("measure_width")
+def measure_width(
+    pico: Pico,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> None:
+    """Remember the width of the wall pair PICO is between now, whatever was remembered before
+    (a corridor leaving a room: its width is its own)."""
+    pair = pair_between_walls(pico, angle_tolerance_deg, max_distance_m, 0.0, foot_span_deg)
+    if pair is not None:
+        pico.memory.corridor_width_m = pair[0].distance + pair[1].distance
+
+
+@action("restart_progress")
+def restart_progress(pico: Pico) -> None:
+    """Start the ``stuck`` window afresh from here and now (after backing off: a full window to
+    make progress in before the next try)."""
+    if pico.percept is not None:
+        pose = pico.percept.odometry
+        pico.memory.last_progress_xy = (pose.x, pose.y)
+        pico.memory.last_progress_t = pico.t
+        pico.memory.extra["progress_yaw"] = pose.yaw

@@ -8,13 +8,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from pico_fsm.behaviour.controllers import (
     TURN_TARGET_RAD,
     pair_between_walls,
     turn_target_error,
     turned_rad,
 )
-from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, wrap_angle
+from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, sector, wrap_angle
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import condition
 
@@ -50,6 +52,18 @@ def between_walls(
     0 disables).
     """
     return _between(pico, angle_tolerance_deg, max_distance_m, width_tolerance, foot_span_deg)
+
+
+@condition("corridor_of_any_width")
+def corridor_of_any_width(
+    pico: Pico,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> bool:
+    """A wall pair as ``between_walls`` finds it, whatever its width: a corridor leaving a room
+    (the remembered width is the last corridor's, never assumed to be this one's)."""
+    return _between(pico, angle_tolerance_deg, max_distance_m, 0.0, foot_span_deg)
 
 
 @condition("entering_crossing")
@@ -218,9 +232,38 @@ def stuck(
 
 
 @condition("time_limit")
-def time_limit(pico: Pico, max_time_s: float = 600.0) -> bool:
-    """The overall simulated-time limit is reached."""
-    return pico.t >= max_time_s
+def time_limit(pico: Pico, max_time_s: float = 0.0) -> bool:
+    """The run's simulated-time limit is reached: ``memory.time_limit_s``, which the episode
+    sets from ``run.episode.max_time_s`` or ``--max-time`` (one limit, one place). A positive
+    ``max_time_s`` is an extra limit of the machine's own, for a machine run without one."""
+    limits = [v for v in (pico.memory.time_limit_s, max_time_s) if v is not None and v > 0.0]
+    return bool(limits) and pico.t >= min(limits)
+
+
+@condition("retries_left")
+def retries_left(pico: Pico, counter: str = "back_offs", max_count: int = 3) -> bool:
+    """The ``count`` action has counted ``counter`` at most ``max_count`` times (counted on
+    entry: the state that counts may be entered ``max_count`` times)."""
+    return int(pico.memory.counts.get(counter, 0)) <= max_count
+
+
+@condition("sees_open_space")
+def sees_open_space(
+    pico: Pico, view_deg: float = 45.0, beyond_m: float = 6.5, fraction: float = 0.8
+) -> bool:
+    """At least ``fraction`` of the valid beams within ±``view_deg`` ahead read beyond
+    ``beyond_m``: still looking out of the maze (Exit's hold; no wall came into view)."""
+    p = pico.percept
+    if p is None or not len(p.angles):
+        return False
+    beams = sector(p.angles, -math.radians(view_deg), math.radians(view_deg))
+    ranges = np.asarray(p.ranges, dtype=float)[beams]
+    usable = ~np.isnan(ranges)
+    if p.valid is not None and len(p.valid) == len(p.angles):
+        usable &= np.asarray(p.valid)[beams]
+    if not usable.any():
+        return False
+    return float(np.mean(ranges[usable] > beyond_m)) >= fraction
 
 
 @condition("away_from_crossing")
@@ -238,3 +281,28 @@ def away_from_crossing(pico: Pico, widths: float = 0.75, default_width_m: float 
     width = pico.memory.corridor_width_m or default_width_m
     pose = pico.percept.odometry
     return math.dist((pose.x, pose.y), start) >= widths * width
+
+
+@condition("crossing_unresolved")
+def crossing_unresolved(
+    pico: Pico,
+    widths: float = 1.3,
+    min_distance_m: float = 1.0,
+    max_time_s: float = 15.0,
+    default_width_m: float = 1.0,
+) -> bool:
+    """Enter Crossing has gone ``widths`` corridor widths (at least ``min_distance_m``) from
+    where the corridor ended, or ``max_time_s``, and no crossing pattern put it at a centre:
+    this is no crossing but an open area (a room), or one too wide to read.
+
+    The distance is odometry's straight line from ``mark_entry``; the width the remembered one.
+    """
+    extra = pico.memory.extra
+    start = extra.get("entry_xy")
+    if pico.percept is None or start is None:
+        return False
+    if pico.t - float(extra.get("entry_t", pico.t)) >= max_time_s:
+        return True
+    width = pico.memory.corridor_width_m or default_width_m
+    pose = pico.percept.odometry
+    return math.dist((pose.x, pose.y), start) >= max(min_distance_m, widths * width)

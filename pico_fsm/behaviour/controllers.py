@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from pico_fsm.behaviour.compass import axis_error, axis_of, error_to
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
@@ -29,6 +31,7 @@ from pico_fsm.behaviour.geometry import (
     one_wall_state,
     pair_state,
     safety_ranges,
+    sector,
     wall_feet,
     wall_pair,
     wrap_angle,
@@ -383,3 +386,75 @@ def drive_out(
     if near is not None and near[1] < stop_distance_m:
         return STOP
     return Twist(linear_x=speed_mps)
+
+
+def nearest_in(pico: Pico, lo_deg: float, hi_deg: float) -> tuple[float, float] | None:
+    """(angle rad, distance m) of the nearest valid averaged range with lo <= angle <= hi (deg)."""
+    p = pico.percept
+    if p is None or not len(p.angles):
+        return None
+    beams = sector(p.angles, math.radians(lo_deg), math.radians(hi_deg))
+    values = np.asarray(p.ranges, dtype=float)[beams]
+    if not values.size:
+        return None
+    usable = np.isfinite(values)
+    if p.valid is not None and len(p.valid) == len(p.angles):
+        usable &= np.asarray(p.valid)[beams]  # the ignored edge beams and the body artefact
+    values = np.where(usable, values, np.inf)
+    i = int(np.argmin(values))
+    if not np.isfinite(values[i]):
+        return None
+    return float(p.angles[beams.start + i]), float(values[i])
+
+
+@controller("follow_wall")
+def follow_wall(
+    pico: Pico,
+    side: str = "right",
+    distance_m: float = 0.45,
+    beta: float = 2.0,
+    gain: float = 2.0,
+    speed_mps: float = 0.2,
+    max_angular_rps: float = 0.8,
+    max_heading_deg: float = 35.0,
+    slow_down: float = 0.6,
+    wall_from_deg: float = 15.0,
+    wall_to_deg: float = 135.0,
+    lost_beyond_m: float = 1.2,
+    front_half_deg: float = 20.0,
+    front_turn_m: float = 0.6,
+    turn_rps: float = 0.6,
+    axis_gain: float = 2.0,
+) -> Twist:
+    """Room: follow the wall on ``side`` at ``distance_m`` (laser to wall), past every mouth.
+
+    The nearest range on that side (``wall_from_deg``–``wall_to_deg`` off ahead) is the wall; the
+    seed's law holds its bearing square to PICO (heading) and its distance (offset) with the
+    exponential decay ψ_desired = asin(βe/√(1+β²e²)). Round the end of the wall (a corridor's
+    mouth) the nearest point slides backwards and the same law turns PICO round it, into the
+    mouth. A wall ahead within ``front_turn_m`` (±``front_half_deg``): turn on the spot away from
+    the side (an inner corner of the room). No wall within ``lost_beyond_m`` on that side (the
+    middle of a room, the start): straight on along the maze axis until a wall comes up ahead.
+    """
+    s = -1.0 if side == "right" else 1.0
+    front = nearest_in(pico, -front_half_deg, front_half_deg)
+    if front is not None and front[1] < front_turn_m:
+        return Twist(linear_x=0.0, angular_z=-s * turn_rps)
+    lo, hi = wall_from_deg, wall_to_deg
+    wall = nearest_in(pico, -hi, -lo) if s < 0 else nearest_in(pico, lo, hi)
+    if wall is None or wall[1] > lost_beyond_m:
+        return straight_on(pico, axis_gain, speed_mps, max_angular_rps)
+    theta, d = wall
+    toward = s * (s * HALF_PI - theta)  # + = PICO points towards the wall
+    desired = desired_heading(d - distance_m, beta, math.radians(max_heading_deg))
+    return drive(-s * gain * (toward - desired), speed_mps, max_angular_rps, slow_down)
+
+
+@controller("back_off")
+def back_off(pico: Pico, speed_mps: float = 0.1, angular_rps: float = 0.4) -> Twist:
+    """No progress: creep backwards, turning away from the nearest thing seen (PICO's laser has
+    no view behind it, so slowly and briefly: the way it came in is the way that was free)."""
+    near = nearest_in(pico, -135.0, 135.0)
+    if near is None:
+        return Twist(linear_x=-speed_mps)
+    return Twist(linear_x=-speed_mps, angular_z=-math.copysign(angular_rps, near[0]))

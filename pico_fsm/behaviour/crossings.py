@@ -15,8 +15,8 @@ Rule kinds (one per rule):
 - ``minimum: [lo, hi]`` — some minimum of the averaged scan lies in the region, at a distance in
   ``distance`` (× corridor width). ``no_minimum`` — none does. These are the seed's rules.
 - ``free: [lo, hi]`` — at least ``fraction`` of the beams in the sector read farther than
-  ``beyond`` × width: an opening. ``blocked`` — at least ``fraction`` read within ``within`` ×
-  width: a wall.
+  ``beyond`` × width (or ``beyond_m`` metres): an opening. ``blocked`` — at least ``fraction``
+  read within ``within`` × width: a wall.
 
 Why free space for openings: the seed told crossing types apart by the positions of the minima
 alone, but the corner minima of a side opening sit at ±135° in the middle of a crossing — at the
@@ -67,6 +67,9 @@ class Rule:
     blocked: tuple[float, float] | None = None  # deg
     distance: tuple[float, float] | None = None  # × width, for minimum / no_minimum
     beyond: float | None = field(default=None, metadata={"min": 0.0})  # × width, for free
+    # for free, instead of beyond: metres, whatever the width (the outside of the maze is
+    # farther than any room in it, however narrow the corridors)
+    beyond_m: float | None = field(default=None, metadata={"min": 0.0})
     within: float | None = field(default=None, metadata={"min": 0.0})  # × width, for blocked
     fraction: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
 
@@ -128,7 +131,9 @@ def _check_rule(rule: Rule, doc: Doc, path: tuple, fov_deg: tuple[float, float])
             raise doc.error(
                 (*path, "distance"), "distance must be [low, high] with 0 <= low <= high"
             )
-    for key, kind_ok in (("beyond", "free"), ("within", "blocked")):
+    if rule.beyond is not None and rule.beyond_m is not None:
+        raise doc.error((*path, "beyond_m"), "give 'beyond' (× width) or 'beyond_m', not both")
+    for key, kind_ok in (("beyond", "free"), ("beyond_m", "free"), ("within", "blocked")):
         if getattr(rule, key) is not None and kind != kind_ok:
             raise doc.error((*path, key), f"'{key}' applies to {kind_ok} rules, not {kind}")
     if rule.fraction is not None and kind not in ("free", "blocked"):
@@ -222,8 +227,11 @@ class CrossingPatterns:
         fraction = d.fraction if rule.fraction is None else rule.fraction
         free_ranges, blocked_ranges, angles = self._sector_arrays(percept)
         if kind == "free":
-            beyond = d.free_beyond if rule.beyond is None else rule.beyond
-            return fraction_beyond(free_ranges, angles, lo, hi, beyond * width_m) >= fraction
+            if rule.beyond_m is not None:
+                beyond_m = rule.beyond_m
+            else:
+                beyond_m = (d.free_beyond if rule.beyond is None else rule.beyond) * width_m
+            return fraction_beyond(free_ranges, angles, lo, hi, beyond_m) >= fraction
         within = d.blocked_within if rule.within is None else rule.within
         return fraction_within(blocked_ranges, angles, lo, hi, within * width_m) >= fraction
 

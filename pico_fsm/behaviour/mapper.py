@@ -37,6 +37,7 @@ from typing import Literal
 import numpy as np
 
 from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
+from pico_fsm.behaviour.rooms import ROOM_CODE, Mouth, RoomMapping
 from pico_fsm.behaviour.strategies import STRATEGIES, Strategy, check_strategy, make_strategy
 from pico_fsm.errors import InputError, Location
 
@@ -96,11 +97,16 @@ class _Node:
     frame: int  # absolute heading of the robot the node is written for
     position: XY | None
     start: bool = False
+    room: bool = False  # an open area crossed along its wall (pico_fsm.behaviour.rooms)
+    mouths: list[Mouth] = field(default_factory=list)  # a room's branches
+    current_mouth: int | None = None  # the one being explored
 
     def behind(self) -> int:
         return (self.frame + 2) % 4
 
     def code(self) -> list[int]:
+        if self.room:
+            return list(ROOM_CODE)
         current = RETURNING if self.cells[self.behind()] == DEAD_END else CURRENT
         return [current] + [self.cells[absolute(self.frame, s)] for s in (1, 2, 3)]
 
@@ -109,7 +115,7 @@ class _Node:
         return len(open_dirs) == 2 and (open_dirs[1] - open_dirs[0]) == 2
 
 
-class Mapper:
+class Mapper(RoomMapping):
     """The node array of the seed's Mapper and the decision among its open branches.
 
     The runtime calls, as PICO drives: ``arrive`` at every crossing centre (and on the way back
@@ -157,6 +163,7 @@ class Mapper:
         self._awaiting = True  # at the top node's centre, its turn not yet made
         self._returning = False  # driving back to the top node
         self._loop_uturn = False  # at a recognised crossing: must turn back
+        self._room_pass = False  # at a room's mouth, returning: on into the room
         self._choice: str | None = None  # decided at the current crossing ...
         self._choice_by = ""  # ... by this strategy
         self.loops: list[LoopClosure] = []
@@ -216,12 +223,15 @@ class Mapper:
                 self._returning = False
                 log.debug("mapper: missed crossing found returning, %s", self._nodes[-1].code())
                 return
+            if self._nodes[-1].room:  # the mouth back into the room: drive on into it
+                self._room_pass, self._awaiting, self._choice = True, True, None
+                return
             self._arrive_back(arrival)
             return
         self._returning = False
         known = [
             None
-            if (n.start and n.is_corridor()) or not self._could_close(i, arrival)
+            if n.room or (n.start and n.is_corridor()) or not self._could_close(i, arrival)
             else n.position
             for i, n in enumerate(self._nodes)
         ]
@@ -239,6 +249,8 @@ class Mapper:
         exit) is taken before the strategy's choice."""
         if self._loop_uturn:
             return "back"
+        if self._room_pass:
+            return "ahead"
         if not self._awaiting:
             raise RuntimeError("Mapper.choose() called away from a crossing (call arrive first)")
         name = strategy or self.strategy
@@ -266,6 +278,9 @@ class Mapper:
             self._heading = (self._heading + 2) % 4
             self._loop_uturn, self._returning = False, True
             return
+        if self._room_pass:  # still returning: back in the room, the mouth's branch ends (4)
+            self._room_pass, self._awaiting, self._choice = False, False, None
+            return
         if not self._awaiting:
             raise RuntimeError("Mapper.turned() called away from a crossing (call arrive first)")
         node = self._nodes[-1]
@@ -292,7 +307,9 @@ class Mapper:
             log.warning("mapper: dead end at %s while already returning; ignored", position_xy)
             return
         self._heading = (self._heading + 2) % 4
-        if self._nodes:
+        if self._nodes and self._nodes[-1].room:
+            self.room_branch_dead(self._nodes[-1])
+        elif self._nodes:
             node = self._nodes[-1]
             node.cells[node.behind()] = DEAD_END
             self._drive_back()
@@ -401,7 +418,9 @@ class Mapper:
     def _pop(self) -> None:
         popped = self._nodes.pop()
         log.debug("mapper: popped %s", popped.code())
-        if self._nodes:
+        if self._nodes and self._nodes[-1].room:
+            self.room_branch_dead(self._nodes[-1])
+        elif self._nodes:
             prev = self._nodes[-1]
             prev.cells[prev.behind()] = DEAD_END  # everything beyond it was a dead end
             self._drive_back()

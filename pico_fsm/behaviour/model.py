@@ -27,6 +27,8 @@ class Memory:
     yaw_drift_rad: float | None = None
     last_progress_t: float = 0.0  # for stuck detection
     last_progress_xy: tuple[float, float] = (0.0, 0.0)
+    counts: dict[str, int] = field(default_factory=dict)  # the ``count`` action's counters
+    time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
 
 

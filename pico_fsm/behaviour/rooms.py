@@ -1,0 +1,145 @@
+"""Rooms in the seed's Mapper: an open area PICO crosses by following a wall is one node.
+
+Course mazes have rooms — open areas with walls in view but no corridor pair and no crossing
+pattern. Drive Safe's ``Room`` state follows the wall on the strategy's side there, which brings
+PICO past every mouth (a corridor leaving the room) in the order they lie along the walls, and
+into each one. The Mapper keeps the room as one node whose branches are its mouths, found as PICO
+reaches them, each with the seed's codes: 2 the mouth it came in by, 3 the one being explored,
+4 one that led to dead ends.
+
+    m.enter_room(entry_xy)      # Drive Safe found itself in a room (entered by entry_xy)
+    m.leave_room(mouth_xy)      # ... and left it into a corridor at mouth_xy
+    m.dead_end(...)             # that corridor ended: the mouth is 4, PICO drives back
+    m.enter_room(mouth_xy)      # back in the room: on along the wall to the next mouth
+
+Following the wall, the mouth PICO came in by is the last one it meets: leaving by it, every
+other mouth has been explored, so the room is popped like a crossing with nothing left and the
+branch that led to it becomes 4 — dead ends propagate back through rooms as the seed's rules say.
+A room entered by a corridor that ends at a mouth of a room still on the path is that room again
+(a loop through it): that mouth is marked 4, as a loop's closing passage is at a crossing.
+In ``final_map`` a room is written ``[3, 0, 1, 0]`` (a stretch PICO drives through, not a
+decision point): a replay drives through it by following the wall again.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from pico_fsm.behaviour.loops import XY, LoopClosure
+
+if TYPE_CHECKING:
+    from pico_fsm.behaviour.mapper import _Node
+
+log = logging.getLogger(__name__)
+
+CAME_FROM, CURRENT, DEAD_END = 2, 3, 4
+ROOM_CODE = [3, 0, 1, 0]  # a room in final_map: driven through, not a decision point
+
+
+@dataclass
+class Mouth:
+    """A corridor leaving a room: where PICO passed it (odometry) and its seed code."""
+
+    xy: XY
+    state: int  # CAME_FROM, CURRENT or DEAD_END
+
+
+def nearest_mouth(mouths: list[Mouth], xy: XY, tolerance_m: float) -> int | None:
+    """The index of the mouth within ``tolerance_m`` of ``xy`` nearest to it, or None."""
+    best, best_d = None, tolerance_m
+    for i, m in enumerate(mouths):
+        d = math.dist(m.xy, xy)
+        if d <= best_d:
+            best, best_d = i, d
+    return best
+
+
+class RoomMapping:
+    """The room events of :class:`~pico_fsm.behaviour.mapper.Mapper` (a mixin: it works on the
+    Mapper's node stack, ``_nodes``, and its ``_returning`` / ``_awaiting`` flags)."""
+
+    _nodes: list[_Node]
+    _returning: bool
+    _awaiting: bool
+    loops: list[LoopClosure]
+    loop_tolerance_m: float
+
+    def enter_room(self, entry_xy: XY) -> None:
+        """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended)."""
+        entry = (float(entry_xy[0]), float(entry_xy[1]))
+        top = self._nodes[-1] if self._nodes else None
+        if top is not None and top.room:
+            self._back_in_room(top)
+            return
+        if top is not None and len(self._nodes) == 1 and top.start and self._awaiting:
+            # Spawned in a room: the start node is the room (no mouth came from).
+            top.room, top.mouths, top.position = True, [], entry
+            self._awaiting = False
+            log.debug("mapper: the start is a room")
+            return
+        if self._returning:
+            log.warning("mapper: entered a room at %s while returning to a crossing", entry)
+            self._returning = False
+        self._recognise_room(entry)
+        from pico_fsm.behaviour.mapper import _Node
+
+        room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=[Mouth(entry, CAME_FROM)])
+        self._nodes.append(room)
+        self._awaiting = False
+        log.debug("mapper: room entered at %s", entry)
+
+    def leave_room(self, mouth_xy: XY) -> None:
+        """Out of the room into the corridor at ``mouth_xy``: a new mouth is explored; by the
+        mouth it came in by, the room is done and popped (``_pop``: its branch becomes 4)."""
+        top = self._nodes[-1] if self._nodes else None
+        if top is None or not top.room:
+            log.debug("mapper: left a room that is not on the path at %s", mouth_xy)
+            return
+        xy = (float(mouth_xy[0]), float(mouth_xy[1]))
+        i = nearest_mouth(top.mouths, xy, self.loop_tolerance_m)
+        if i is not None and top.mouths[i].state == CAME_FROM:
+            log.debug("mapper: room left by the mouth it was entered by: done")
+            self._pop()  # type: ignore[attr-defined]
+            return
+        if i is None:
+            top.mouths.append(Mouth(xy, CURRENT))
+            i = len(top.mouths) - 1
+        else:  # a mouth met before (the walls walked round again): explore it again
+            top.mouths[i].state = CURRENT
+        top.current_mouth = i
+        top.position = top.mouths[i].xy  # returning: the node to come back to is this mouth
+        log.debug("mapper: room left by mouth %d at %s", i, xy)
+
+    def room_branch_dead(self, node: _Node) -> None:
+        """The mouth being explored led to dead ends only (called for a room on top)."""
+        if node.current_mouth is not None:
+            node.mouths[node.current_mouth].state = DEAD_END
+            node.current_mouth = None
+        self._returning = True
+
+    def _back_in_room(self, room: _Node) -> None:
+        if self._returning:  # back from a mouth that led to dead ends only
+            self._returning = False
+            return
+        i = room.current_mouth
+        if i is not None and room.mouths[i].state == CURRENT:
+            # Re-entered by the mouth just left, with no dead end on the way: no corridor.
+            del room.mouths[i]
+            room.current_mouth = None
+
+    def _recognise_room(self, entry: XY) -> None:
+        # A corridor that ends at a mouth of a room on the path: that room again (a loop).
+        for index, node in enumerate(self._nodes):
+            if not node.room:
+                continue
+            i = nearest_mouth(node.mouths, entry, self.loop_tolerance_m)
+            if i is None or node.mouths[i].state == CAME_FROM:
+                continue
+            node.mouths[i].state = DEAD_END
+            d = math.dist(node.mouths[i].xy, entry)
+            self.loops.append(LoopClosure(index, entry, d))
+            log.debug("mapper: room %d entered again by mouth %d (a loop)", index, i)
+            return

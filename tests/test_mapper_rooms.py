@@ -1,0 +1,108 @@
+"""The Mapper's rooms: one node whose branches are the mouths met along the followed wall."""
+
+from __future__ import annotations
+
+import math
+
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.rooms import CAME_FROM, CURRENT, DEAD_END, ROOM_CODE
+
+UP, LEFT, DOWN, RIGHT = math.pi / 2, math.pi, -math.pi / 2, 0.0
+
+
+def corridor_into_a_room() -> Mapper:
+    """PICO drives up its start corridor, meets a T at (0, 2), turns right, and the branch ends
+    in a room it enters at (2, 2)."""
+    m = Mapper("right_first")
+    m.reset(start_xy=(0.0, 0.0), start_yaw_rad=UP)
+    m.arrive([3, 1, 0, 1], (0.0, 2.0), heading_rad=UP)
+    assert m.choose() == "right"
+    m.turned("right")
+    m.enter_room((2.0, 2.0))
+    return m
+
+
+def test_a_room_entered_from_a_corridor_is_one_node_written_as_driven_through() -> None:
+    m = corridor_into_a_room()
+    assert m.nodes == [[3, 0, 2, 0], [3, 0, 1, 2], ROOM_CODE]
+    room = m._nodes[-1]
+    assert [(mo.xy, mo.state) for mo in room.mouths] == [((2.0, 2.0), CAME_FROM)]
+
+
+def test_each_mouth_is_explored_and_a_dead_one_marked_4() -> None:
+    m = corridor_into_a_room()
+    m.leave_room((4.0, 3.0))  # the first mouth along the wall
+    room = m._nodes[-1]
+    assert room.mouths[-1].state == CURRENT
+    m.dead_end((4.0, 4.0), heading_rad=UP)  # its corridor ends at once
+    assert room.mouths[-1].state == DEAD_END and m.returning
+    m.enter_room((4.0, 3.0))  # back in the room: on along the wall
+    assert not m.returning
+    m.leave_room((3.0, 5.0))  # the next mouth
+    assert room.mouths[-1].state == CURRENT and len(room.mouths) == 3
+
+
+def test_dead_ends_beyond_a_mouth_propagate_back_to_the_room() -> None:
+    m = corridor_into_a_room()
+    m.leave_room((4.0, 3.0))
+    m.arrive([3, 0, 0, 1], (4.0, 5.0), heading_rad=UP)  # a left corner beyond the mouth
+    m.turned(m.choose())
+    m.dead_end((2.0, 5.0), heading_rad=LEFT)  # ... and a dead end behind it
+    m.arrive([3, 1, 0, 0], (4.0, 5.0), heading_rad=RIGHT)  # back at the corner: popped
+    assert m.choose() == "right"  # the way it came
+    m.turned("right")
+    room = m._nodes[-1]
+    assert room.mouths[-1].state == DEAD_END and m.returning
+    m.enter_room((4.0, 3.0))
+    assert not m.returning and m.nodes[-1] == ROOM_CODE
+
+
+def test_leaving_by_the_mouth_it_came_in_by_pops_the_room_and_marks_its_branch_4() -> None:
+    m = corridor_into_a_room()
+    m.leave_room((4.0, 3.0))
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0))
+    m.leave_room((2.1, 2.05))  # all round the walls, back at the entry: nothing found
+    assert m.returning
+    # The T's branch into the room is now a dead end (current 4, the seed's rule) ...
+    assert m.nodes == [[3, 0, 2, 0], [4, 0, 1, 2]]
+    m.arrive([3, 0, 1, 1], (0.0, 2.05), heading_rad=LEFT)
+    assert m.choose() == "ahead"  # ... back at the T, on into its other arm
+
+
+def test_spawned_in_a_room_the_start_node_is_the_room() -> None:
+    m = Mapper("right_first")
+    m.reset(start_xy=(1.0, 1.0), start_yaw_rad=0.3)
+    m.enter_room((1.0, 1.0))
+    assert m.nodes == [ROOM_CODE] and m._nodes[0].room and m._nodes[0].start
+    m.leave_room((3.0, 1.0))
+    m.arrive([3, 1, 0, 1], (5.0, 1.0), heading_rad=RIGHT)
+    assert len(m.nodes) == 2
+
+
+def test_re_entered_by_the_mouth_just_left_with_no_dead_end_it_was_no_mouth() -> None:
+    m = corridor_into_a_room()
+    m.leave_room((4.0, 3.0))
+    m.enter_room((4.0, 3.02))
+    assert len(m._nodes[-1].mouths) == 1 and m._nodes[-1].current_mouth is None
+
+
+def test_a_room_entered_again_by_a_loop_is_recognised_and_its_mouth_marked_4() -> None:
+    m = corridor_into_a_room()
+    room = m._nodes[-1]
+    m.leave_room((4.0, 3.0))  # mouth A: its corridor ends
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0))
+    m.leave_room((3.0, 5.0))  # mouth B: a corner beyond it ...
+    m.arrive([3, 1, 0, 0], (3.0, 6.0), heading_rad=UP)
+    m.turned(m.choose())
+    m.arrive([3, 1, 0, 0], (5.0, 6.0), heading_rad=RIGHT)
+    m.turned(m.choose())
+    m.enter_room((5.0, 3.0))  # ... and a room at a mouth not met yet: a new room node
+    assert len(m.loops) == 0 and m.nodes[-1] == ROOM_CODE
+    m.leave_room((6.0, 2.0))
+    m.arrive([3, 1, 0, 0], (6.0, 1.0), heading_rad=DOWN)
+    m.turned(m.choose())
+    m.enter_room((4.05, 3.02))  # this corridor ends at the first room's mouth A: a loop
+    assert len(m.loops) == 1 and m.loops[0].node_index == 2
+    assert room.mouths[1].state == DEAD_END and room.mouths[2].state == CURRENT
