@@ -95,6 +95,7 @@ class Episode:
     crossings: list[dict[str, Any]] = field(default_factory=list)
     final_map: list[list[int]] = field(default_factory=list)
     final_map_poses: list[list[float] | None] = field(default_factory=list)  # [x, y, frame]
+    mapped_graph: dict[str, Any] | None = None  # MapGraph.to_dict(): every crossing and passage
     states_visited: list[str] = field(default_factory=list)
     transitions_fired: dict[str, int] = field(default_factory=dict)
     stage_ms_per_tick: dict[str, float] = field(default_factory=dict)
@@ -132,6 +133,7 @@ class Episode:
             "crossings": self.crossings,
             "final_map": self.final_map,
             "final_map_poses": self.final_map_poses,
+            "mapped_graph": self.mapped_graph,
             "states_visited": self.states_visited,
             "transitions_fired": self.transitions_fired,
             "seed": self.seed,
@@ -171,6 +173,7 @@ class Session:
         behaviour_factory: Callable[..., Any] | None = None,
         replay: list[list[int]] | None = None,
         replay_poses: list | None = None,
+        replay_graph: dict[str, Any] | None = None,
     ) -> Session:
         from pico_fsm.fsm.runtime import Behaviour
         from pico_fsm.perception.params import load_perception_params
@@ -191,7 +194,7 @@ class Session:
         if replay is not None:  # drive the stored solution instead of exploring
             from pico_fsm.behaviour.mapper import ReplayPlan
 
-            extra["mapper_factory"] = lambda: ReplayPlan(replay, replay_poses)
+            extra["mapper_factory"] = lambda: ReplayPlan(replay, replay_poses, graph=replay_graph)
         behaviour = factory(machines_dir=Path(machines_dir), overrides=overrides, rng=rng, **extra)
         return cls(maze, seed, world, pipeline, behaviour, params)
 
@@ -278,6 +281,7 @@ def run_episode(
     mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
     ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
     ep.final_map_poses = _poses_of(mapper)
+    ep.mapped_graph = _graph_of(mapper, world.odometry if ep.solved else None)
     ep.states_visited = list(behaviour.states_visited)
     ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
@@ -292,6 +296,17 @@ def _poses_of(mapper: Any) -> list[list[float] | None]:
     if poses is None:
         return []
     return [None if p is None else [round(p[0], 3), round(p[1], 3), int(p[2])] for p in poses()]
+
+
+def _graph_of(mapper: Any, out_at: Pose | None) -> dict[str, Any] | None:
+    """The mapper's mapped graph for the summary, its exit edge ending where PICO got out
+    (odometry); a replay's is the graph it drove over."""
+    graph = getattr(mapper, "graph", None)
+    if graph is None:
+        return None
+    if out_at is not None and graph.exit is None:
+        graph.exit_at((out_at.x, out_at.y))
+    return graph.to_dict()
 
 
 def _rounded(value: float | None, digits: int = 4) -> float | None:

@@ -24,6 +24,8 @@ SUMMARY_KEYS = {
     "min_clearance_m",
     "crossings",
     "final_map",
+    "final_map_poses",
+    "mapped_graph",
     "states_visited",
     "transitions_fired",
     "seed",

@@ -60,8 +60,9 @@ def test_totals_count_exits_and_collisions() -> None:
 
 
 # corridor_left: exploring takes the first (wrong) exit branch first; its replay drives the
-# graph distance. The loop maze: the solution is the tree path exploring found (its loops'
-# closing passages count as dead ends), 1.68 × the graph distance, not the shortest way.
+# graph distance. The loop maze: the replay drives the shortest way over the mapped graph, but
+# exploring went straight to the exit round the loop, through an open crossing it did not count
+# (its shortcut is no edge of the graph): 1.68 × the graph distance.
 REPLAYED = [(SMALL[0], 1.1), (SMALL[3], 1.8)]
 
 

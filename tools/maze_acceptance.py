@@ -20,8 +20,9 @@ distance / shortest, collisions) and the totals; exit code 0 when the target is 
 otherwise. The JSON rows also hold ``geodesic_path_m``, the tightest way out for PICO's body.
 
 ``--replay``: each run that exited is followed by a second episode on the same maze and seed
-that drives its final map again, no exploration (target ratio about 1.0–1.2); the rows and the
-totals gain the replay columns, and the target also asks for zero collisions in the replays.
+that drives the shortest way over its mapped graph, no exploration (target ratio <= 1.1 mean,
+<= 1.2 on every maze); the rows and the totals gain the replay columns, and the target also
+asks for zero collisions in the replays.
 """
 
 from __future__ import annotations
@@ -196,8 +197,9 @@ def replay_columns(
     explored: Episode,
     max_time_s: float | None,
 ) -> dict[str, Any]:
-    """Drive the stored solution (an exploration's ``final_map`` and its node poses) on the same
-    maze and seed, as ``pico-fsm run --replay summary.json`` does."""
+    """Drive the stored solution (an exploration's ``final_map``, its node poses and its mapped
+    graph: the shortest way over it) on the same maze and seed, as ``pico-fsm run --replay
+    summary.json`` does."""
     try:
         session = Session.build(
             spec.build(),
@@ -205,6 +207,7 @@ def replay_columns(
             overrides=overrides,
             replay=explored.final_map,
             replay_poses=explored.final_map_poses,
+            replay_graph=explored.mapped_graph,
         )
         ep = run_episode(session, max_time_s=max_time_s)
     except Exception as exc:  # a broken replay must not lose its exploration's row

@@ -22,6 +22,10 @@ Internally each node keeps its branches by absolute direction (quarter turns cou
 from the start heading) and the frame it is written in; the observable arrays are those of the
 seed. Loops are closed by recognising a crossing on the path by its odometry position
 (``pico_fsm.behaviour.loops``); the closing passage is then a dead end at both ends.
+
+Beside the stack, ``Mapper.graph`` (``pico_fsm.behaviour.mapgraph``) records every crossing seen
+and every passage driven, popped or not: the summary's ``mapped_graph``, over which a replay
+drives the shortest way out.
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from __future__ import annotations
 import json
 import logging
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -37,6 +41,7 @@ from typing import Literal
 import numpy as np
 
 from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
+from pico_fsm.behaviour.mapgraph import MapGraph, Way
 from pico_fsm.behaviour.rooms import ROOM_CODE, Mouth, RoomMapping
 from pico_fsm.behaviour.strategies import STRATEGIES, Strategy, check_strategy, make_strategy
 from pico_fsm.errors import InputError, Location
@@ -167,6 +172,7 @@ class Mapper(RoomMapping):
         self._choice: str | None = None  # decided at the current crossing ...
         self._choice_by = ""  # ... by this strategy
         self.loops: list[LoopClosure] = []
+        self.graph = MapGraph(xy, self._heading)  # every crossing seen, every passage driven
         for name in list(self._strategies):
             self._strategies[name] = make_strategy(name, self.rng)
 
@@ -206,6 +212,15 @@ class Mapper(RoomMapping):
         heading_rad: float | None = None,
     ) -> None:
         """At a crossing centre: push the node, or recognise the one returned to or revisited."""
+        self._arrive(code, position_xy, heading_rad)
+        self._graph_arrive(code)
+
+    def _arrive(
+        self,
+        code: tuple[int, int, int, int] | list[int],
+        position_xy: XY,
+        heading_rad: float | None = None,
+    ) -> None:
         arrival = check_code(code)
         if arrival[1:] == (WALL, OPEN, WALL):
             log.debug("mapper: a straight corridor is not a node; ignored")
@@ -270,6 +285,10 @@ class Mapper(RoomMapping):
 
     def turned(self, direction: str) -> None:
         """The turn was made: rewrite the node in the new frame, or pop it when backtracking."""
+        self._turned(direction)
+        self.graph.leave(self._heading)
+
+    def _turned(self, direction: str) -> None:
         if direction not in SLOT:
             raise ValueError(f"unknown direction '{direction}'; expected one of {list(SLOTS)}")
         if self._loop_uturn:
@@ -301,6 +320,7 @@ class Mapper(RoomMapping):
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
         """A corridor ended: the branch being explored is a dead end (3 -> 4); PICO turns back."""
         self._settle()
+        self.graph.dead_end()
         if heading_rad is not None:
             self._heading = heading_index(heading_rad)
         if self._returning:
@@ -314,6 +334,15 @@ class Mapper(RoomMapping):
             node.cells[node.behind()] = DEAD_END
             self._drive_back()
         log.debug("mapper: dead end at %s, map %s", position_xy, self.nodes)
+
+    # -- the mapped graph: fed from the events above, read by nothing in here ----------------
+
+    def _graph_arrive(self, code: Sequence[int]) -> None:
+        # The crossing PICO is at now: the one a loop closed into, else the top node.
+        if tuple(code[1:]) == (WALL, OPEN, WALL):
+            return  # a straight corridor is not a node
+        node = self._nodes[self.loops[-1].node_index] if self._loop_uturn else self._nodes[-1]
+        self.graph.arrive(node.position, self._heading, code, node.start, self.loop_tolerance_m)
 
     # -- internals -------------------------------------------------------------------------
 
@@ -494,6 +523,10 @@ class ReplayPlan:
     took; a crossing with no node there is one exploring drove through uncounted (it went on
     ahead). Exploring and replaying then need not see exactly the same crossings — a crossing
     missed once, or a detour exploring made, does not throw the sequence out.
+
+    With ``graph`` (``Mapper.graph``, or the summary's ``mapped_graph`` dict) that has an exit
+    edge, the positioned steps are those of the shortest way over the graph instead of the
+    tree path in ``final_map``: each crossing on it is left by the heading the way leaves it by.
     """
 
     def __init__(
@@ -501,16 +534,30 @@ class ReplayPlan:
         final_map: Iterable[Sequence[int]],
         poses: Sequence[Sequence[float] | None] | None = None,
         loop_tolerance_m: float = 0.5,
+        graph: MapGraph | Mapping[str, object] | None = None,
     ) -> None:
         codes = [list(code) for code in final_map]
-        steps = [_replay_step(i, code) for i, code in enumerate(codes)]
         self.final_map = codes
-        self.steps: list[ReplayStep] = [s for s in steps if s is not None]
         self.loop_tolerance_m = float(loop_tolerance_m)
-        self._by_position = _positioned_steps(codes, steps, poses) if poses is not None else None
-        # A start corridor whose ahead was a dead end was left through its back.
-        turned_round = bool(codes) and steps[0] is None and codes[0][2] == DEAD_END
-        self.start_direction = "back" if turned_round else "ahead"
+        if not (graph is None or isinstance(graph, Mapping | MapGraph)):
+            raise ValueError(f"mapped_graph: expected a dict, got {type(graph).__name__}")
+        self.graph = MapGraph.from_dict(graph) if isinstance(graph, Mapping) else graph
+        self.way = self.graph.shortest_way() if self.graph is not None else None
+        self.start_direction = "ahead"
+        if self.graph is not None and self.way is not None:  # the tree path is not needed
+            self._by_position: list[_PositionedStep] | None = _way_steps(self.graph, self.way)
+            self.steps: list[ReplayStep] = [p.step for p in self._by_position]
+        else:
+            if self.graph is not None:
+                log.debug("replay: the mapped graph has no way to an exit; the tree path instead")
+            steps = [_replay_step(i, code) for i, code in enumerate(codes)]
+            self.steps = [s for s in steps if s is not None]
+            self._by_position = (
+                _positioned_steps(codes, steps, poses) if poses is not None else None
+            )
+            # A start corridor whose ahead was a dead end was left through its back.
+            if codes and steps[0] is None and codes[0][2] == DEAD_END:
+                self.start_direction = "back"
         self.loops: list[LoopClosure] = []  # a replay explores nothing
         self.reset()
 
@@ -653,9 +700,23 @@ def _positioned_steps(
     return out
 
 
+def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
+    """The positioned steps of a way over the mapped graph: every placed node after the start."""
+    out = []
+    for hop in way.hops:
+        node = graph.nodes[hop.node]
+        if hop.enters is None or node.xy is None:
+            continue  # the start: PICO drives off it, never arrives at it
+        came = (hop.enters + 2) % 4
+        direction = SLOTS[(hop.leaves - came) % 4]
+        openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
+        out.append(_PositionedStep(node.xy, hop.leaves, ReplayStep(direction, openings)))
+    return out
+
+
 def replay_from_summary(path: str | Path) -> ReplayPlan:
     """A ReplayPlan from a ``pico-fsm run --json`` summary file (its ``final_map``, and its
-    ``final_map_poses`` when it has them)."""
+    ``final_map_poses`` and ``mapped_graph`` when it has them)."""
     p = Path(path)
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
@@ -666,6 +727,8 @@ def replay_from_summary(path: str | Path) -> ReplayPlan:
     if not isinstance(data, dict) or not isinstance(data.get("final_map"), list):
         raise InputError(str(p), "expected a run summary with a 'final_map' list")
     try:
-        return ReplayPlan(data["final_map"], data.get("final_map_poses"))
+        return ReplayPlan(
+            data["final_map"], data.get("final_map_poses"), graph=data.get("mapped_graph")
+        )
     except (TypeError, ValueError) as exc:
         raise InputError(str(p), str(exc)) from None

@@ -75,9 +75,14 @@ def run(args: argparse.Namespace) -> int:
 
     overrides = overrides_of(args)
     maze = load_maze(args.maze)
-    replay, poses = _load_replay(args.replay) if args.replay else (None, None)
+    replay, poses, graph = _load_replay(args.replay) if args.replay else (None, None, None)
     session = Session.build(
-        maze, seed=args.seed, overrides=overrides, replay=replay, replay_poses=poses
+        maze,
+        seed=args.seed,
+        overrides=overrides,
+        replay=replay,
+        replay_poses=poses,
+        replay_graph=graph,
     )
     out = args.out or Path("runs") / time.strftime("%Y%m%d-%H%M%S")
     progress = None if args.json or not sys.stderr.isatty() else _progress_line
@@ -124,8 +129,9 @@ def _progress_line(t: float, state: str, crossings: int) -> None:
     print(f"\r  t={t:7.1f} s  {state:<28} crossings={crossings}", end="", file=sys.stderr)
 
 
-def _load_replay(path: Path) -> tuple[list[list[int]], list | None]:
-    """The summary's ``final_map`` and, when it has them, its ``final_map_poses``."""
+def _load_replay(path: Path) -> tuple[list[list[int]], list | None, dict | None]:
+    """The summary's ``final_map`` and, when it has them, its ``final_map_poses`` and its
+    ``mapped_graph``."""
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -137,14 +143,14 @@ def _load_replay(path: Path) -> tuple[list[list[int]], list | None]:
         isinstance(n, list) and len(n) == 4 and all(isinstance(v, int) for v in n) for n in nodes
     ):
         raise InputError(Location(str(path)), "has no 'final_map' list of 4-int nodes to replay")
-    poses = data.get("final_map_poses")
+    poses, graph = data.get("final_map_poses"), data.get("mapped_graph")
     from pico_fsm.behaviour.mapper import ReplayPlan
 
     try:
-        ReplayPlan(nodes, poses)
+        ReplayPlan(nodes, poses, graph=graph)
     except (TypeError, ValueError) as exc:
         raise InputError(Location(str(path)), f"cannot replay its final_map: {exc}") from None
-    return nodes, poses
+    return nodes, poses, graph
 
 
 def write_outputs(maze: Any, episode: Any, summary: dict, out: Path) -> dict[str, Path]:

@@ -1,0 +1,364 @@
+"""The mapped graph: every crossing PICO has seen and the passages it drove between them.
+
+The Mapper's node array is a stack: a crossing with nothing left to explore is popped, so after
+the exit it holds the tree path exploring found, which in a maze with loops is not the shortest
+way. The graph keeps everything: nodes are crossing positions (odometry x, y — a revisit is the
+same node), edges are the passages driven between two nodes, and the passage from the last node
+to where PICO got out is the exit edge. ``shortest_way`` is Dijkstra over it.
+
+Directions are absolute quarter turns counter-clockwise of the odometry frame's x axis (the
+Mapper's ``heading_index``): an edge is left heading ``leaves`` and its far node is arrived at
+heading ``enters``, so the node's branch it attaches to is ``(enters + 2) % 4``. Driven the other
+way, it is left heading ``(enters + 2) % 4`` and arrived at heading ``(leaves + 2) % 4``.
+
+    g = MapGraph(start_heading=1)           # PICO at the start (node 0), driving off north
+    g.arrive((0.0, 2.0), 1, [3, 1, 1, 0])   # a crossing reached heading north: node 1
+    g.leave(0)                              # ... left east (its right)
+    g.arrive((2.0, 2.0), 0, [3, 0, 0, 1])   # a left corner: node 2, edge 1 -> 2 of 2.0 m
+    g.leave(1)                              # ... left north
+    g.exit_at((2.0, 4.0))                   # PICO got out: the exit edge, 2.0 m
+    way = g.shortest_way()                  # hops (node, heading left by): (0, 1) (1, 0) (2, 1)
+
+Lengths come from the node positions (the Mapper's events carry no odometry distance): straight
+passages (left and entered by the same heading) are the distance between the ends, bent ones
+the sum of the axis distances. The start is a node without a position when the Mapper was not
+told where PICO spawned; a replay always drives off the start the way exploring first did, so
+the plan does too and the length of that first passage does not matter.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from pico_fsm.behaviour.loops import XY
+
+__all__ = ["Edge", "Exit", "GraphNode", "Hop", "MapGraph", "Way"]
+
+START = 0  # the start node's index
+
+
+@dataclass
+class GraphNode:
+    xy: XY | None  # odometry position at the first visit, m (None: the start, unplaced)
+    open: set[int] = field(default_factory=set)  # absolute directions seen open
+    start: bool = False
+
+
+@dataclass(frozen=True)
+class Edge:
+    """A passage driven between two nodes (either way round)."""
+
+    a: int
+    leaves: int  # the heading PICO left ``a`` by
+    b: int
+    enters: int  # the heading PICO arrived at ``b`` with
+    length_m: float
+
+
+@dataclass(frozen=True)
+class Exit:
+    """The passage from the last node to where PICO got out."""
+
+    node: int
+    leaves: int
+    length_m: float
+    xy: XY
+
+
+@dataclass(frozen=True)
+class Hop:
+    """One node on a way: arrived at heading ``enters`` (None: the start), left ``leaves``."""
+
+    node: int
+    enters: int | None
+    leaves: int
+
+
+@dataclass(frozen=True)
+class Way:
+    """The shortest way out: its nodes from the start to the exit node, and its length."""
+
+    hops: tuple[Hop, ...]
+    length_m: float
+
+
+@dataclass
+class _Departure:
+    node: int
+    leaves: int
+    turned_back: bool = False  # a dead end turned PICO round on this passage
+
+
+def _opposite(heading: int) -> int:
+    return (heading + 2) % 4
+
+
+def passage_length_m(a: XY | None, b: XY | None, straight: bool) -> float:
+    """The length of a passage between node positions: straight, or with bends (the sum of the
+    axis distances); 0 m when an end has no position."""
+    if a is None or b is None:
+        return 0.0
+    if straight:
+        return math.dist(a, b)
+    return abs(b[0] - a[0]) + abs(b[1] - a[1])
+
+
+class MapGraph:
+    """The graph of crossings PICO has seen, fed as it drives (see the module docstring).
+
+    Events: ``arrive`` at a crossing centre (``at`` the position it is known by), ``leave`` by a
+    heading, ``dead_end`` on the passage being driven, ``exit_at`` when PICO got out.
+    """
+
+    def __init__(self, start_xy: XY | None = None, start_heading: int = 0) -> None:
+        self.nodes: list[GraphNode] = [GraphNode(start_xy, {start_heading % 4}, start=True)]
+        self._edges: dict[frozenset[tuple[int, int]], Edge] = {}
+        self.exit: Exit | None = None
+        self.start_leaves = start_heading % 4  # the way PICO first drove off the start
+        self._left_start = False
+        self._start_is_crossing = False  # PICO spawned in a crossing (arrived at the start)
+        self._known: dict[XY, int] = {}  # position a node was reported at -> node
+        self._at: int | None = START
+        self._departure: _Departure | None = _Departure(START, self.start_leaves)
+
+    @property
+    def edges(self) -> list[Edge]:
+        return list(self._edges.values())
+
+    # -- events ----------------------------------------------------------------------------
+
+    def arrive(
+        self,
+        at: XY | None,
+        heading: int,
+        code: Sequence[int],
+        start: bool = False,
+        tolerance_m: float = 0.5,
+    ) -> int:
+        """PICO is at a crossing centre, heading ``heading``, seeing ``code`` (``[3, right,
+        ahead, left]``). ``at`` is the position the crossing is known by (the Mapper's node
+        position); a position reported before is that node, one within ``tolerance_m`` of a
+        node with the same openings (one misread allowed) is that node again, else a new one.
+        ``start``: the crossing is the start node. Returns the node's index."""
+        seen = {_opposite(heading)} | {(heading + 2 + s) % 4 for s in (1, 2, 3) if code[s]}
+        node = START if start else self._node_at(at, heading, seen, tolerance_m)
+        if start:
+            self._start_is_crossing = True
+            if self.nodes[START].xy is None and at is not None:
+                self.nodes[START].xy = (float(at[0]), float(at[1]))
+        self.nodes[node].open |= seen
+        dep, self._departure, self._at = self._departure, None, node
+        if dep is not None:
+            self._add_passage(dep, node, heading)
+        return node
+
+    def leave(self, heading: int) -> None:
+        """PICO drives off the crossing it is at, heading ``heading``."""
+        if self._at is None:
+            return
+        if self._at == START and not self._left_start:
+            self.start_leaves = heading % 4
+        self._left_start = self._left_start or self._at == START
+        self._departure, self._at = _Departure(self._at, heading % 4), None
+
+    def dead_end(self) -> None:
+        """The passage being driven ended: PICO turns round on it."""
+        if self._departure is not None:
+            self._departure.turned_back = True
+
+    def exit_at(self, xy: XY) -> None:
+        """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge."""
+        dep = self._departure
+        if dep is None or dep.turned_back:
+            return
+        a = self.nodes[dep.node].xy
+        end = (float(xy[0]), float(xy[1]))
+        self.exit = Exit(dep.node, dep.leaves, passage_length_m(a, end, straight=False), end)
+
+    # -- the shortest way ------------------------------------------------------------------
+
+    def shortest_way(self) -> Way | None:
+        """Dijkstra from the start (driven off the way exploring first did) to the exit edge.
+        None without an exit edge or a way to it."""
+        if self.exit is None:
+            return None
+        links = self._links()
+        best: dict[int, float] = {START: 0.0}
+        prev: dict[int, tuple[int, int, int]] = {}  # node -> (previous, left by, arrived with)
+        queue = [(0.0, START)]
+        done: set[int] = set()
+        while queue:
+            dist, node = heapq.heappop(queue)
+            if node in done:
+                continue
+            done.add(node)
+            if node == self.exit.node:
+                break
+            for leaves, other, enters, length in links.get(node, ()):
+                if node == START and leaves != self.start_leaves:
+                    continue  # a replay starts driving the way exploring did
+                if dist + length < best.get(other, math.inf):
+                    best[other] = dist + length
+                    prev[other] = (node, leaves, enters)
+                    heapq.heappush(queue, (dist + length, other))
+        if self.exit.node not in done:
+            return None
+        hops, node, leaves = [], self.exit.node, self.exit.leaves
+        while node != START:
+            before, left_by, enters = prev[node]
+            hops.append(Hop(node, enters, leaves))
+            node, leaves = before, left_by
+        hops.append(Hop(START, None, leaves))
+        return Way(tuple(reversed(hops)), best[self.exit.node] + self.exit.length_m)
+
+    # -- the summary -----------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """The summary's ``mapped_graph``: JSON-friendly, read back by :meth:`from_dict`."""
+        return {
+            "nodes": [
+                {
+                    "xy": None if n.xy is None else [round(n.xy[0], 3), round(n.xy[1], 3)],
+                    "open": sorted(n.open),
+                    **({"start": True} if n.start else {}),
+                }
+                for n in self.nodes
+            ],
+            "edges": [
+                {
+                    "from": e.a,
+                    "leaves": e.leaves,
+                    "to": e.b,
+                    "enters": e.enters,
+                    "length_m": round(e.length_m, 3),
+                }
+                for e in self._edges.values()
+            ],
+            "start_leaves": self.start_leaves,
+            "exit": None
+            if self.exit is None
+            else {
+                "from": self.exit.node,
+                "leaves": self.exit.leaves,
+                "length_m": round(self.exit.length_m, 3),
+                "xy": [round(self.exit.xy[0], 3), round(self.exit.xy[1], 3)],
+            },
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> MapGraph:
+        """A graph from :meth:`to_dict`'s dict; ValueError when it is not one."""
+        try:
+            nodes = [
+                GraphNode(_xy(n["xy"]), {_heading(d) for d in n["open"]}, bool(n.get("start")))
+                for n in data["nodes"]
+            ]
+            if not nodes or not nodes[START].start:
+                raise ValueError("mapped_graph: its first node is not the start")
+            g = cls(nodes[START].xy, _heading(data.get("start_leaves", 0)))
+            g.nodes, g._at, g._departure = nodes, None, None  # a stored graph is not driven
+            for e in data["edges"]:
+                a, b = _index(e["from"], len(nodes)), _index(e["to"], len(nodes))
+                edge = Edge(a, _heading(e["leaves"]), b, _heading(e["enters"]), _length(e))
+                g._edges[_key(edge.a, edge.leaves, edge.b, edge.enters)] = edge
+            ex = data.get("exit")
+            if ex is not None:
+                node, leaves = _index(ex["from"], len(nodes)), _heading(ex["leaves"])
+                x, y = ex["xy"]
+                g.exit = Exit(node, leaves, _length(ex), (float(x), float(y)))
+        except (KeyError, TypeError) as exc:
+            msg = f"mapped_graph: not a mapped graph ({type(exc).__name__}: {exc})"
+            raise ValueError(msg) from None
+        return g
+
+    # -- internals -------------------------------------------------------------------------
+
+    def _node_at(self, at: XY | None, heading: int, seen: set[int], tolerance_m: float) -> int:
+        if at is None:
+            self.nodes.append(GraphNode(None))
+            return len(self.nodes) - 1
+        xy = (float(at[0]), float(at[1]))
+        if xy in self._known:
+            return self._known[xy]
+        near = [
+            (math.dist(xy, n.xy), i)
+            for i, n in enumerate(self.nodes)
+            if n.xy is not None
+            and _opposite(heading) in n.open
+            and len(seen ^ n.open) <= 1
+            and math.dist(xy, n.xy) <= tolerance_m
+        ]
+        if near:
+            node = min(near)[1]
+        else:
+            self.nodes.append(GraphNode(xy))
+            node = len(self.nodes) - 1
+        self._known[xy] = node
+        return node
+
+    def _add_passage(self, dep: _Departure, node: int, heading: int) -> None:
+        if not dep.turned_back:
+            self._add_edge(dep.node, dep.leaves, node, heading)
+        elif node == dep.node:
+            pass  # back from a dead end where it left: a spur, no edge
+        elif dep.node == START and not self._start_is_crossing:
+            # The start corridor is no crossing: turned round ahead of it, PICO drove through
+            # it and on behind the spawn to this node.
+            self._add_edge(START, _opposite(dep.leaves), node, heading)
+        else:
+            # A crossing met on the way back from a dead end lies on the passage driven out:
+            # exploring drove through it unnoticed, heading away from where it is heading now.
+            self._add_edge(dep.node, dep.leaves, node, _opposite(heading))
+
+    def _add_edge(self, a: int, leaves: int, b: int, enters: int) -> None:
+        if a == b:
+            return  # a passage round into the same crossing is never on a shortest way
+        key = _key(a, leaves, b, enters)
+        if key not in self._edges:
+            length = passage_length_m(self.nodes[a].xy, self.nodes[b].xy, leaves == enters)
+            self._edges[key] = Edge(a, leaves, b, enters, length)
+
+    def _links(self) -> dict[int, list[tuple[int, int, int, float]]]:
+        # node -> (heading left by, other node, heading arrived with, length)
+        links: dict[int, list[tuple[int, int, int, float]]] = {}
+        for e in self._edges.values():
+            links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m))
+            links.setdefault(e.b, []).append(
+                (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m)
+            )
+        return links
+
+
+def _key(a: int, leaves: int, b: int, enters: int) -> frozenset[tuple[int, int]]:
+    # A passage is the same driven either way: (node, branch) at both ends.
+    return frozenset({(a, leaves), (b, _opposite(enters))})
+
+
+def _xy(value: Any) -> XY | None:
+    if value is None:
+        return None
+    x, y = value
+    return (float(x), float(y))
+
+
+def _heading(value: Any) -> int:
+    if not isinstance(value, int) or not 0 <= value <= 3:
+        raise ValueError(f"mapped_graph: a direction is a quarter turn 0..3, got {value!r}")
+    return value
+
+
+def _index(value: Any, n: int) -> int:
+    if not isinstance(value, int) or not 0 <= value < n:
+        raise ValueError(f"mapped_graph: node index {value!r} is not one of its {n} nodes")
+    return value
+
+
+def _length(entry: Mapping[str, Any]) -> float:
+    length = float(entry["length_m"])
+    if not length >= 0.0:
+        raise ValueError(f"mapped_graph: a length must be >= 0 m, got {length}")
+    return length

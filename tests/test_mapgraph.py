@@ -1,0 +1,218 @@
+"""The mapped graph: every crossing seen and every passage driven, and the shortest way over it.
+
+The abstract mazes and the walker of ``test_mapper_walk`` feed the Mapper the events the runtime
+would; ``Mapper.graph`` records them beside the node stack. One closed-loop run at the end: a
+ring PICO explores the long way round, replayed the short way.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from test_cli_run import _run_json
+from test_mapper_walk import (
+    DEAD,
+    EXIT,
+    E,
+    Maze,
+    N,
+    S,
+    W,
+    Walk,
+    double_loop_maze,
+    loop_maze,
+    solution,
+    tree_maze,
+    walk,
+)
+
+from pico_fsm.behaviour.mapgraph import MapGraph
+from pico_fsm.behaviour.mapper import Mapper, ReplayPlan, replay_from_summary
+
+STEP = {E: (1.0, 0.0), N: (0.0, 1.0), W: (-1.0, 0.0), S: (0.0, -1.0)}
+
+
+def ring_maze() -> Maze:
+    """A ring of six crossings A-B-C-D-F-G round a 2 x 4 m block, the exit off G (its east).
+
+    Right first, PICO goes the long way round (A east, B, C with a dead end east, D, F) to G,
+    tries G's south first — the passage back to A, recognised as a loop — turns round and leaves
+    G east. The node stack is then the long way A-B-C-D-F-G; the shortest is A north, G east.
+    """
+    m = Maze(pos={"A": (0, 0), "B": (2, 0), "C": (2, 2), "D": (2, 4), "F": (0, 4),
+                  "G": (0, 2)})  # fmt: skip
+    m.join("A", E, "B", W)
+    m.join("B", N, "C", S)
+    m.end("C", E, DEAD)
+    m.join("C", N, "D", S)
+    m.join("D", W, "F", E)
+    m.join("F", S, "G", N)
+    m.join("G", S, "A", N)
+    m.end("G", E, EXIT)
+    return m
+
+
+def explore(maze: Maze, strategy: str = "right_first", drift_sigma_m: float = 0.0) -> Mapper:
+    """Walk the maze exploring; the graph's exit edge ends 1 m beyond the last crossing."""
+    mapper = Mapper(strategy, loop_tolerance_m=0.5)
+    result = walk(maze, mapper, seed=4, drift_sigma_m=drift_sigma_m, yaw=True)
+    assert result.solved
+    last = result.crossings[-1]
+    out = next(d for d, link in maze.links[last].items() if link == EXIT)
+    x, y = maze.pos[last]
+    mapper.graph.exit_at((x + STEP[out][0], y + STEP[out][1]))
+    return mapper
+
+
+def way_length_m(maze: Maze, replay: Walk) -> float:
+    pts = [maze.spawn_xy] + [maze.pos[c] for c in replay.crossings]
+    return sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
+
+
+def test_the_graph_keeps_the_popped_crossings_and_every_passage_driven() -> None:
+    maze = ring_maze()
+    mapper = explore(maze)
+    graph = mapper.graph
+    # the start and the six crossings, each once: G and A were met twice, A three times
+    assert len(graph.nodes) == 7
+    placed = {n.xy: i for i, n in enumerate(graph.nodes) if n.xy is not None}
+    a, g = placed[(0.0, 0.0)], placed[(0.0, 2.0)]
+    assert graph.nodes[a].open == {E, N, S} and graph.nodes[g].open == {N, S, E}
+    # the ring's six passages and the start's, each once whichever way it was driven; C's dead
+    # end is no edge
+    assert len(graph.edges) == 7
+    closing = [e for e in graph.edges if {e.a, e.b} == {a, g}]
+    assert len(closing) == 1 and closing[0].length_m == pytest.approx(2.0)
+    assert graph.exit is not None and graph.exit.node == g and graph.exit.leaves == E
+
+
+def test_the_shortest_way_over_the_graph_takes_the_loop_the_tree_path_goes_round() -> None:
+    maze = ring_maze()
+    mapper = explore(maze)
+    tree = walk(maze, plan=ReplayPlan(mapper.nodes, mapper.poses()))
+    assert tree.crossings == ["A", "B", "C", "D", "F", "G"]  # the node stack: the long way
+
+    plan = ReplayPlan(mapper.nodes, mapper.poses(), graph=mapper.graph)
+    assert plan.way is not None
+    assert [(mapper.graph.nodes[h.node].xy, h.leaves) for h in plan.way.hops[1:]] == [
+        ((0.0, 0.0), N),
+        ((0.0, 2.0), E),
+    ]
+    assert plan.way.length_m == pytest.approx(2.0 + 2.0 + 1.0)  # spawn to A to G, the exit
+    shortest = walk(maze, plan=plan)
+    assert shortest.solved and shortest.dead_ends == 0
+    assert shortest.turns == [("A", "ahead"), ("G", "right")]
+    assert [n for n, _, _ in solution(maze)] == shortest.crossings
+    assert way_length_m(maze, shortest) < way_length_m(maze, tree) / 2
+
+
+@pytest.mark.parametrize("maze_fn", [tree_maze, loop_maze, double_loop_maze, ring_maze])
+@pytest.mark.parametrize("strategy", ["right_first", "left_first", "straight_first", "balanced"])
+def test_replay_over_the_graph_drives_the_shortest_way_under_drift(maze_fn, strategy: str) -> None:  # type: ignore[no-untyped-def]
+    maze = maze_fn()
+    mapper = explore(maze, strategy, drift_sigma_m=0.03)
+    tree = walk(maze, plan=ReplayPlan(mapper.nodes, mapper.poses()), seed=5)
+    replay = walk(maze, plan=ReplayPlan(mapper.nodes, mapper.poses(), graph=mapper.graph), seed=5)
+    assert replay.solved and replay.dead_ends == 0
+    assert len(replay.crossings) == len(set(replay.crossings))  # a simple path
+    assert way_length_m(maze, replay) <= way_length_m(maze, tree) + 1e-9
+
+
+def test_the_mapped_graph_goes_through_json_and_a_summary_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    maze = ring_maze()
+    mapper = explore(maze)
+    stored = json.loads(json.dumps(mapper.graph.to_dict()))
+    assert stored["nodes"][0] == {"xy": [0.0, -2.0], "open": [N], "start": True}
+    assert stored["exit"]["leaves"] == E and stored["exit"]["length_m"] == 1.0
+    again = MapGraph.from_dict(stored)
+    assert again.to_dict() == stored
+    summary = tmp_path / "summary.json"
+    summary.write_text(
+        json.dumps(
+            {"final_map": mapper.nodes, "final_map_poses": mapper.poses(), "mapped_graph": stored}
+        )
+    )
+    replay = walk(maze, plan=replay_from_summary(summary))
+    assert replay.turns == [("A", "ahead"), ("G", "right")]
+    # a replay's own summary has no node poses, but passes the graph it drove on
+    again_replayed = walk(maze, plan=ReplayPlan(mapper.nodes, [], graph=stored))
+    assert again_replayed.turns == [("A", "ahead"), ("G", "right")]
+
+
+def test_without_an_exit_edge_the_replay_drives_the_tree_path() -> None:
+    maze = ring_maze()
+    mapper = explore(maze)
+    graph = mapper.graph.to_dict()
+    graph["exit"] = None  # as a run that did not get out stores it
+    plan = ReplayPlan(mapper.nodes, mapper.poses(), graph=graph)
+    assert plan.way is None
+    assert walk(maze, plan=plan).crossings == ["A", "B", "C", "D", "F", "G"]
+
+
+def test_the_graph_replays_where_the_node_stack_cannot() -> None:
+    maze = ring_maze()
+    mapper = explore(maze)
+    unreadable = [*mapper.nodes[:-1], [4, 2, 0, 4]]  # no single solution branch at G
+    with pytest.raises(ValueError, match="no single solution branch"):
+        ReplayPlan(unreadable, mapper.poses())
+    plan = ReplayPlan(unreadable, mapper.poses(), graph=mapper.graph)
+    assert walk(maze, plan=plan).turns == [("A", "ahead"), ("G", "right")]
+
+
+@pytest.mark.parametrize(
+    ("broken", "message"),
+    [
+        ({"nodes": []}, "not the start"),
+        ({"edges": [{"from": 0, "leaves": 5, "to": 1, "enters": 0, "length_m": 1.0}]}, "0..3"),
+        ({"edges": [{"from": 0, "leaves": 1, "to": 99, "enters": 0, "length_m": 1.0}]}, "99"),
+        ({"exit": {"from": 1}}, "not a mapped graph"),
+    ],
+)
+def test_a_broken_mapped_graph_is_a_value_error(broken: dict, message: str) -> None:
+    good = explore(ring_maze()).graph.to_dict()
+    with pytest.raises(ValueError, match=message):
+        MapGraph.from_dict({**good, **broken})
+
+
+# The physical ring_maze: PICO spawns facing east in a dead-end corridor inside a ring; right
+# first it goes round the ring (A south, B, C, D) to G, turns into G's south — the passage back
+# to A, a loop closed — turns round and leaves G by its east, round the corner to the exit.
+RING_GRID = """\
+o---o---o---o---o   o
+|                   |
+o   o---o---o   o---o
+|   | >         |   |
+o   o---o---o   o---o
+|               |   |
+o---o---o---o---o---o
+"""
+
+
+def test_a_ring_explored_the_long_way_round_is_replayed_the_short_way(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    maze = tmp_path / "ring.yaml"
+    body = "".join(f"  {line}\n" for line in RING_GRID.splitlines())
+    maze.write_text(f"name: ring\ncell_size_m: 1.0\nwall_thickness_m: 0.1\ngrid: |\n{body}")
+    code, explored = _run_json(capsys, str(maze), "--out", str(tmp_path / "explore"))
+    assert code == 0 and explored["solved"] and not explored["collisions"]
+    assert "back" in [c["choice"] for c in explored["crossings"]]  # turned round at A
+    graph = explored["mapped_graph"]
+    assert graph["exit"] is not None and len(graph["edges"]) >= 6
+    summary = tmp_path / "explore" / "summary.json"
+    plan = replay_from_summary(summary)
+    tree_only = json.loads(summary.read_text())
+    del tree_only["mapped_graph"]
+    (tmp_path / "tree.json").write_text(json.dumps(tree_only))
+    code, by_tree = _run_json(
+        capsys, str(maze), "--out", str(tmp_path / "t"), "--replay", str(tmp_path / "tree.json")
+    )
+    code_g, by_graph = _run_json(
+        capsys, str(maze), "--out", str(tmp_path / "g"), "--replay", str(summary)
+    )
+    assert code == 0 and code_g == 0 and by_tree["solved"] and by_graph["solved"]
+    assert plan.way is not None and len(plan.way.hops) == 4  # start, A, G, the exit's corner
+    # A left (north) onto G, G right (east), the corner left to the exit
+    assert [c["choice"] for c in by_graph["crossings"]] == ["left", "right", "left"]
+    assert by_graph["distance_m"] < 0.5 * by_tree["distance_m"] < 0.5 * explored["distance_m"]
+    assert by_graph["exploration_ratio"] <= 1.1 and not by_graph["collisions"]
