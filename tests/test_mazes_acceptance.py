@@ -60,10 +60,9 @@ def test_totals_count_exits_and_collisions() -> None:
 
 
 # corridor_left: exploring takes the first (wrong) exit branch first; its replay drives the
-# graph distance. The loop maze: the replay drives the shortest way over the mapped graph, but
-# exploring went straight to the exit round the loop, through an open crossing it did not count
-# (its shortcut is no edge of the graph): 1.68 × the graph distance.
-REPLAYED = [(SMALL[0], 1.1), (SMALL[3], 1.8)]
+# graph distance. The loop maze: the replay drives the shortest way over the mapped graph
+# (0.98 × the graph distance); issue 11's target for every maze is 1.2.
+REPLAYED = [(SMALL[0], 1.1), (SMALL[3], 1.2)]
 
 
 @pytest.mark.parametrize(("spec", "max_ratio"), REPLAYED, ids=[s.name for s, _ in REPLAYED])
