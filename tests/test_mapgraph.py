@@ -161,6 +161,51 @@ def test_the_graph_replays_where_the_node_stack_cannot() -> None:
     assert walk(maze, plan=plan).turns == [("A", "ahead"), ("G", "right")]
 
 
+def test_no_shortest_way_crosses_a_room() -> None:
+    # A square A (0, 2), C (2, 2), D (2, 4), B (0, 4): A to C was driven across a room (where
+    # the wall leads a replay out of it depends on where it came in), the rest along corridors.
+    g = MapGraph(start_heading=N)
+    g.arrive((0.0, 2.0), N, [3, 1, 1, 0])  # A: east and north open
+    g.leave(E)
+    g.through_room()
+    g.arrive((2.0, 2.0), E, [3, 0, 1, 1])  # C
+    g.leave(N)
+    g.arrive((2.0, 4.0), N, [3, 0, 0, 1])  # D
+    g.leave(W)
+    g.arrive((0.0, 4.0), W, [3, 0, 0, 1])  # B
+    g.leave(S)
+    g.arrive((0.0, 2.0), S, [3, 0, 1, 1])  # A again
+    g.leave(E)
+    g.through_room()
+    g.arrive((2.0, 2.0), E, [3, 0, 1, 1])  # C again, across the room again
+    g.leave(E)
+    g.exit_at((3.0, 2.0))
+    assert len(g.nodes) == 5 and sum(e.via_room for e in g.edges) == 1
+    way = g.shortest_way()
+    assert way is not None
+    assert [(g.nodes[h.node].xy, h.leaves) for h in way.hops[1:]] == [
+        ((0.0, 2.0), N),
+        ((0.0, 4.0), E),
+        ((2.0, 4.0), S),
+        ((2.0, 2.0), E),
+    ]
+    stored = g.to_dict()
+    assert [e.get("via_room", False) for e in stored["edges"]].count(True) == 1
+    assert MapGraph.from_dict(stored).shortest_way() == way
+
+
+def test_the_mapper_tells_the_graph_when_pico_crosses_a_room() -> None:
+    mapper = Mapper("right_first")
+    mapper.reset(start_xy=(0.0, 0.0), start_yaw_rad=math.pi / 2)
+    mapper.arrive([3, 1, 1, 0], (0.0, 2.0), math.pi / 2)  # A
+    mapper.turned(mapper.choose())  # right: east, into a room
+    mapper.enter_room((1.0, 2.0))
+    mapper.leave_room((3.0, 2.0))
+    mapper.arrive([3, 0, 1, 1], (4.0, 2.0), 0.0)  # beyond the room's far mouth
+    (across,) = [e for e in mapper.graph.edges if e.a != 0]
+    assert across.via_room and across.leaves == E and across.enters == E
+
+
 @pytest.mark.parametrize(
     ("broken", "message"),
     [

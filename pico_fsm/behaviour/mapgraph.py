@@ -19,6 +19,11 @@ way, it is left heading ``(enters + 2) % 4`` and arrived at heading ``(leaves + 
     g.exit_at((2.0, 4.0))                   # PICO got out: the exit edge, 2.0 m
     way = g.shortest_way()                  # hops (node, heading left by): (0, 1) (1, 0) (2, 1)
 
+A passage on which PICO crossed a room (following its wall, ``pico_fsm.behaviour.rooms``) is
+recorded with ``via_room`` and is on no shortest way: where the wall leads a replay out of the
+room depends on where it came in. The first passage off a start in a room is the exception:
+a replay starts there as exploring did.
+
 Lengths come from the node positions (the Mapper's events carry no odometry distance): straight
 passages (left and entered by the same heading) are the distance between the ends, bent ones
 the sum of the axis distances. The start is a node without a position when the Mapper was not
@@ -57,6 +62,7 @@ class Edge:
     b: int
     enters: int  # the heading PICO arrived at ``b`` with
     length_m: float
+    via_room: bool = False  # it crossed a room: not a passage a replay can drive as one
 
 
 @dataclass(frozen=True)
@@ -91,6 +97,8 @@ class _Departure:
     node: int
     leaves: int
     turned_back: bool = False  # a dead end turned PICO round on this passage
+    via_room: bool = False  # PICO crossed a room on it
+    off_spawn: bool = False  # the first passage, off the start: a replay drives it as exploring
 
 
 def _opposite(heading: int) -> int:
@@ -123,7 +131,7 @@ class MapGraph:
         self._start_is_crossing = False  # PICO spawned in a crossing (arrived at the start)
         self._known: dict[XY, int] = {}  # position a node was reported at -> node
         self._at: int | None = START
-        self._departure: _Departure | None = _Departure(START, self.start_leaves)
+        self._departure: _Departure | None = _Departure(START, self.start_leaves, off_spawn=True)
 
     @property
     def edges(self) -> list[Edge]:
@@ -160,15 +168,23 @@ class MapGraph:
         """PICO drives off the crossing it is at, heading ``heading``."""
         if self._at is None:
             return
-        if self._at == START and not self._left_start:
+        first = self._at == START and not self._left_start
+        if first:
             self.start_leaves = heading % 4
         self._left_start = self._left_start or self._at == START
-        self._departure, self._at = _Departure(self._at, heading % 4), None
+        self._departure, self._at = _Departure(self._at, heading % 4, off_spawn=first), None
 
     def dead_end(self) -> None:
         """The passage being driven ended: PICO turns round on it."""
         if self._departure is not None:
             self._departure.turned_back = True
+
+    def through_room(self) -> None:
+        """PICO is in a room on the passage being driven (it follows the room's wall there): the
+        passage is recorded, but no shortest way takes it — except the first, off the start
+        (a start in a room), which a replay drives as exploring did."""
+        if self._departure is not None and not self._departure.off_spawn:
+            self._departure.via_room = True
 
     def exit_at(self, xy: XY) -> None:
         """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge."""
@@ -198,8 +214,8 @@ class MapGraph:
             done.add(node)
             if node == self.exit.node:
                 break
-            for leaves, other, enters, length in links.get(node, ()):
-                if node == START and leaves != self.start_leaves:
+            for leaves, other, enters, length, via_room in links.get(node, ()):
+                if via_room or (node == START and leaves != self.start_leaves):
                     continue  # a replay starts driving the way exploring did
                 if dist + length < best.get(other, math.inf):
                     best[other] = dist + length
@@ -235,6 +251,7 @@ class MapGraph:
                     "to": e.b,
                     "enters": e.enters,
                     "length_m": round(e.length_m, 3),
+                    **({"via_room": True} if e.via_room else {}),
                 }
                 for e in self._edges.values()
             ],
@@ -263,7 +280,8 @@ class MapGraph:
             g.nodes, g._at, g._departure = nodes, None, None  # a stored graph is not driven
             for e in data["edges"]:
                 a, b = _index(e["from"], len(nodes)), _index(e["to"], len(nodes))
-                edge = Edge(a, _heading(e["leaves"]), b, _heading(e["enters"]), _length(e))
+                leaves, enters = _heading(e["leaves"]), _heading(e["enters"])
+                edge = Edge(a, leaves, b, enters, _length(e), bool(e.get("via_room")))
                 g._edges[_key(edge.a, edge.leaves, edge.b, edge.enters)] = edge
             ex = data.get("exit")
             if ex is not None:
@@ -301,34 +319,36 @@ class MapGraph:
         return node
 
     def _add_passage(self, dep: _Departure, node: int, heading: int) -> None:
+        room = dep.via_room
         if not dep.turned_back:
-            self._add_edge(dep.node, dep.leaves, node, heading)
+            self._add_edge(dep.node, dep.leaves, node, heading, room)
         elif node == dep.node:
             pass  # back from a dead end where it left: a spur, no edge
         elif dep.node == START and not self._start_is_crossing:
             # The start corridor is no crossing: turned round ahead of it, PICO drove through
             # it and on behind the spawn to this node.
-            self._add_edge(START, _opposite(dep.leaves), node, heading)
+            self._add_edge(START, _opposite(dep.leaves), node, heading, room)
         else:
             # A crossing met on the way back from a dead end lies on the passage driven out:
             # exploring drove through it unnoticed, heading away from where it is heading now.
-            self._add_edge(dep.node, dep.leaves, node, _opposite(heading))
+            self._add_edge(dep.node, dep.leaves, node, _opposite(heading), room)
 
-    def _add_edge(self, a: int, leaves: int, b: int, enters: int) -> None:
+    def _add_edge(self, a: int, leaves: int, b: int, enters: int, via_room: bool) -> None:
         if a == b:
             return  # a passage round into the same crossing is never on a shortest way
         key = _key(a, leaves, b, enters)
-        if key not in self._edges:
+        known = self._edges.get(key)
+        if known is None or (known.via_room and not via_room):  # driven without a room: keep
             length = passage_length_m(self.nodes[a].xy, self.nodes[b].xy, leaves == enters)
-            self._edges[key] = Edge(a, leaves, b, enters, length)
+            self._edges[key] = Edge(a, leaves, b, enters, length, via_room)
 
-    def _links(self) -> dict[int, list[tuple[int, int, int, float]]]:
-        # node -> (heading left by, other node, heading arrived with, length)
-        links: dict[int, list[tuple[int, int, int, float]]] = {}
+    def _links(self) -> dict[int, list[tuple[int, int, int, float, bool]]]:
+        # node -> (heading left by, other node, heading arrived with, length, via a room)
+        links: dict[int, list[tuple[int, int, int, float, bool]]] = {}
         for e in self._edges.values():
-            links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m))
+            links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m, e.via_room))
             links.setdefault(e.b, []).append(
-                (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m)
+                (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m, e.via_room)
             )
         return links
 

@@ -342,7 +342,15 @@ class Mapper(RoomMapping):
         if tuple(code[1:]) == (WALL, OPEN, WALL):
             return  # a straight corridor is not a node
         node = self._nodes[self.loops[-1].node_index] if self._loop_uturn else self._nodes[-1]
+        if node.room:  # on the way back into a room: no crossing of the graph
+            self.graph.through_room()
+            return
         self.graph.arrive(node.position, self._heading, code, node.start, self.loop_tolerance_m)
+
+    def enter_room(self, entry_xy: XY) -> None:
+        """In a room (see :meth:`RoomMapping.enter_room`); the passage driven crosses it."""
+        super().enter_room(entry_xy)
+        self.graph.through_room()
 
     # -- internals -------------------------------------------------------------------------
 
