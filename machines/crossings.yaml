@@ -42,6 +42,18 @@ patterns:
     match:
       - {free: [-55, 55], beyond_m: 6.5, fraction: 0.98}
 
+  # A room (an open area) seen from just inside its mouth: no far corners where a crossing's
+  # would be (at ±27° and 1.1 w from the corridor's end, ±45° and 0.7 w from the centre), no
+  # side wall going on (up to ±55°: a corridor's, seen from 1 w before it ends), and nothing
+  # near ahead. Drive Safe follows the wall there (Room).
+  - name: room
+    openings: [ahead, back]
+    crossing: false
+    match:
+      - {free: [15, 55], beyond: 1.6}
+      - {free: [-55, -15], beyond: 1.6}
+      - {free: [-12, 12], beyond: 1.6}
+
   - name: corridor
     code: [3, 0, 1, 0]
     openings: [ahead, back]
@@ -60,7 +72,9 @@ patterns:
     code: [3, 0, 0, 0]
     openings: [back]
     match:
-      - blocked: [-12, 12]
+      # the whole front, not only straight ahead: a corridor that narrows to one side (a
+      # 1.6 m one going on as 0.7 m) has its end wall ahead too, but its way on ahead-aside
+      - blocked: [-80, 80]
       - blocked: [70, 110]
       - blocked: [-110, -70]
     centre:  # the end wall at half a width ahead
@@ -74,12 +88,16 @@ patterns:
   - name: t_crossing
     code: [3, 1, 0, 1]
     openings: [right, left, back]
-    match:
+    match:  # (side sectors ±10°: a branch narrower than the stem still reads open there)
       - blocked: [-12, 12]
-      - free: [70, 110]
-      - free: [-110, -70]
+      - free: [80, 100]
+      - free: [-100, -80]
     centre:  # the seed's picture: the wall ahead at w/2
       - {minimum: [-10, 10], distance: [0.3, 0.56]}
+    # or nearer still: branches narrower than the stem (w is the stem's) have their middle
+    # nearer the wall ahead than w/2 (a 0.7 m branch off a 1.4 m stem: 0.25 w)
+    centre_or:
+      - {minimum: [-10, 10], distance: [0.2, 0.3]}
     turn_complete:
       left:   # the former wall ahead now on the right, the near-left corner now ahead-left
         - {minimum: [-102, -78], distance: [0.3, 0.7]}
@@ -101,6 +119,8 @@ patterns:
       - blocked: [-110, -70]
     centre:
       - {minimum: [-10, 10], distance: [0.3, 0.56]}
+    centre_or:  # a branch narrower than the stem (see t_crossing)
+      - {minimum: [-10, 10], distance: [0.2, 0.3]}
     turn_complete:
       left:
         - {minimum: [-102, -78], distance: [0.3, 0.7]}
@@ -119,6 +139,8 @@ patterns:
       - free: [-110, -70]
     centre:
       - {minimum: [-10, 10], distance: [0.3, 0.56]}
+    centre_or:  # a branch narrower than the stem (see t_crossing)
+      - {minimum: [-10, 10], distance: [0.2, 0.3]}
     turn_complete:
       right:
         - {minimum: [78, 102], distance: [0.3, 0.7]}

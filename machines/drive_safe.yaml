@@ -86,7 +86,7 @@ states:
     controller: follow_wall
     params:
       side: right                # the strategy's side: right for right_first, left for left_first
-      distance_m: 0.45           # laser to the followed wall
+      distance_m: 0.4            # laser to the followed wall: the middle of a 0.8 m mouth
       beta: 2.0                  # 1/m: the seed's exponential decay towards that distance
       gain: 2.0                  # 1/s
       speed_mps: 0.2
@@ -95,12 +95,40 @@ states:
       slow_down: 0.6
       wall_from_deg: 15.0        # the followed wall: the nearest range this far off ahead ...
       wall_to_deg: 135.0         # ... up to here, on the side
-      lost_beyond_m: 1.2         # no wall that near on the side: straight on along the axis
+      lost_beyond_m: 2.0         # no wall that near on the side: straight on along the axis
       front_half_deg: 20.0       # a wall within front_turn_m in ±this ahead: turn on the spot
       front_turn_m: 0.6
+      front_stop_m: 0.35         # ... but rounding the end of the followed wall (a mouth): only
+      corner_behind_deg: 100.0   # this near (its nearest point behind the side, past this)
       turn_rps: 0.6
       axis_gain: 2.0
+      raw_window_deg: 5.0        # a thin wall's end: the raw scan's running median (as Safety)
+      corner_margin_m: 0.08
+      exit_beyond_m: 20.0        # the outside seen through a gap this wide: make for it first
+      exit_min_deg: 8.0
+      exit_gain: 1.5             # 1/s: ω = exit_gain · bearing of the gap's middle
     on_enter: [enter_room]
+    during:  # the wall followed so far: all round it with no mouth is a pillar or an island
+      - name: track_room
+        params: {sample_m: 0.25, lap_tolerance_m: 0.3, min_lap_m: 3.0}
+
+  - name: RoomTurn
+    description: Round a free-standing wall — turn away from it on the spot ...
+    drive: 1
+    controller: turn_in_place
+    params:
+      angular_speed_rps: 0.8
+      min_angular_rps: 0.25
+      slow_within_deg: 25.0
+    on_enter:
+      - {name: set_turn, params: {direction: left}}  # away from Room's side (right)
+      - start_turn
+
+  - name: CrossRoom
+    description: ... and cross the room straight on to the next wall, then follow that one.
+    drive: 1
+    controller: straight_ahead
+    params: {speed_mps: 0.2, axis_gain: 2.0, max_angular_rps: 0.8}
 
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
@@ -115,7 +143,7 @@ states:
 
 transitions:
   - name: ToSafety
-    source: [Normal, EnterCrossing, ExitCrossing, Room]
+    source: [Normal, EnterCrossing, ExitCrossing, Room, CrossRoom]
     dest: Safety
     conditions:
       - name: wall_too_close
@@ -123,6 +151,29 @@ transitions:
         # several cm too far; where a running median of the latest raw scan over raw_window_deg
         # reads more than corner_margin_m nearer, that is used instead (a dust burst is narrower).
         params: {safety_distance_m: 0.30, raw_window_deg: 5.0, corner_margin_m: 0.08}
+
+  # Spawned where there is no wall pair (the start room of a course maze): a room from the start.
+  - name: StartInRoom
+    source: Normal
+    dest: Room
+    conditions:
+      - {name: time_in_run_below, params: {seconds: 0.05}}  # the first two scans
+      - name: entering_crossing
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+      # and with room to move (a room's spawn is clear of its walls; one close to a wall is
+      # taken for a crossing entered near it: Enter Crossing, and Safety if need be)
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}
+    before: [mark_entry, forget_room_track]
+
+  # A wall ahead while the wall pair goes on, nearer than a dead end's centre (Decision
+  # Making's DeadEnd comes first): the corridor narrows to one side or ends in a room's wall.
+  # Follow the wall from here.
+  - name: BlockedAhead
+    source: Normal
+    dest: Room
+    conditions:
+      - {name: wall_ahead, params: {distance_m: 0.35, half_deg: 20.0}}
+    before: [mark_entry, forget_room_track]
 
   - name: CrossingAhead
     source: Normal
@@ -136,11 +187,20 @@ transitions:
       - mark_entry  # where the corridor ended: crossing_unresolved, a room's mouth
 
   - name: BetweenWalls
-    source: [EnterCrossing, ExitCrossing]
+    source: EnterCrossing
     dest: Normal
     conditions:
       - name: between_walls
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+    before: [forget_crossing_depth]
+  # Out of the crossing into the new path: its width is its own (never assumed to be the old).
+  - name: IntoNewPath
+    source: ExitCrossing
+    dest: Normal
+    conditions:
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
+    before: [forget_crossing_depth, measure_width]
 
   # The new path has no wall pair (a wall on one side only: the next crossing follows at once):
   # once clear of the crossing just left, Enter Crossing looks for the next one's centre.
@@ -154,12 +214,43 @@ transitions:
 
   # No crossing centre where one should long have been: an open area (a room), or a crossing
   # too wide for the remembered width. Follow the wall instead.
+  - name: RoomAhead
+    source: EnterCrossing
+    dest: Room
+    conditions:
+      - {name: situation_is, params: {pattern: room}}
+      - {name: past_corridor_end, params: {widths: 0.3, min_distance_m: 0.25}}
+    before: [forget_room_track]
   - name: InRoom
     source: EnterCrossing
     dest: Room
     conditions:
       - name: crossing_unresolved
         params: {widths: 1.3, min_distance_m: 1.0, max_time_s: 15.0}
+    before: [forget_room_track]
+  # Back out of a room's mouth whose corridor ended: follow the wall from the mouth on.
+  - name: BackInRoom
+    source: EnterCrossing
+    dest: Room
+    conditions: [returning_to_room]
+    before: [forget_room_track]
+
+  - name: Circling
+    source: Room
+    dest: RoomTurn
+    conditions: [circling]
+  - name: TurnedAway
+    source: RoomTurn
+    dest: CrossRoom
+    conditions:
+      - name: turn_complete
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+  - name: NextWall
+    source: CrossRoom
+    dest: Room
+    conditions:
+      - {name: wall_ahead, params: {distance_m: 0.35, half_deg: 20.0}}
+    before: [forget_room_track]
 
   # A wall pair again: a corridor leaves the room here. Any width: the remembered one is the
   # last corridor's, not this one's.
@@ -169,7 +260,9 @@ transitions:
     conditions:
       - name: corridor_of_any_width
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0}
-    before: [leave_room, measure_width]
+      - {name: followed_at_least, params: {distance_m: 0.5, sample_m: 0.25}}
+    unless: [at_dead_mouth]  # the corridor just driven back out of: on along the wall
+    before: [leave_room, measure_width, forget_crossing_depth]
 
   # Safety returns to the state it interrupted, once every minimum is beyond the release distance
   # (in a corridor narrower than 2 × 0.35 m: beyond middle_share of its half width, >= 0.31 m).
@@ -196,4 +289,10 @@ transitions:
     dest: Room
     conditions:
       - {name: came_from, params: {state: Room}}
+      - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}
+  - name: SafeAfterCrossing
+    source: Safety
+    dest: Room
+    conditions:
+      - {name: came_from, params: {state: CrossRoom}}
       - {name: clear_of_walls, params: {release_distance_m: 0.35, middle_share: 0.95, min_release_m: 0.31, raw_window_deg: 5.0, corner_margin_m: 0.08}}

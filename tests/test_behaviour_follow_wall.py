@@ -6,11 +6,24 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
-from pico_fsm.behaviour.conditions import crossing_unresolved, sees_open_space
-from pico_fsm.behaviour.controllers import follow_wall
+from pico_fsm.behaviour.actions import (
+    forget_crossing_depth,
+    forget_room_track,
+    mark_entry,
+    track_room,
+)
+from pico_fsm.behaviour.conditions import (
+    circling,
+    crossing_unresolved,
+    past_corridor_end,
+    sees_open_space,
+    situation_is,
+)
+from pico_fsm.behaviour.controllers import follow_wall, open_bearing
 from pico_fsm.behaviour.model import Pico
-from pico_fsm.messages import Extrema, Percept, Pose
+from pico_fsm.messages import Extrema, Percept, Pose, Situation
 
 ANGLES = np.radians(-135.0 + 0.25 * np.arange(1081))
 
@@ -32,7 +45,7 @@ def wall_view(right_m: float | None = None, ahead_m: float | None = None, far: f
 def test_follow_wall_turns_towards_a_wall_that_is_too_far_and_away_from_one_too_near() -> None:
     assert follow_wall(wall_view(right_m=0.8)).angular_z < 0.0  # right: towards it
     assert follow_wall(wall_view(right_m=0.25)).angular_z > 0.0  # left: away from it
-    held = follow_wall(wall_view(right_m=0.45))
+    held = follow_wall(wall_view(right_m=0.4))
     assert abs(held.angular_z) < 0.05 and held.linear_x > 0.15  # at the distance: straight on
 
 
@@ -43,7 +56,7 @@ def test_follow_wall_on_the_left_mirrors_the_right() -> None:
 
 
 def test_a_wall_ahead_turns_pico_on_the_spot_away_from_the_followed_side() -> None:
-    twist = follow_wall(wall_view(right_m=0.45, ahead_m=0.5))
+    twist = follow_wall(wall_view(right_m=0.4, ahead_m=0.5))
     assert twist.linear_x == 0.0 and twist.angular_z > 0.0
 
 
@@ -67,3 +80,61 @@ def test_a_crossing_is_unresolved_once_pico_drove_past_where_its_centre_would_be
 def test_a_room_is_not_open_space_but_the_outside_is() -> None:
     assert not sees_open_space(wall_view(far=4.0))  # a 4 m room's far wall
     assert sees_open_space(wall_view(far=30.0))
+
+
+def at(pico: Pico, x: float, y: float, t: float = 0.0) -> Pico:
+    assert pico.percept is not None
+    pico.percept = Percept(t, Extrema((), ()), pico.percept.ranges, ANGLES, Pose(x, y, 0.0))
+    return pico
+
+
+def test_a_lap_round_a_free_standing_wall_is_circling_and_a_straight_run_is_not() -> None:
+    pico = wall_view(right_m=0.4)
+    for k in range(40):  # 10 m straight on: never back where it was
+        track_room(at(pico, 0.25 * k, 0.0))
+    assert not circling(pico)
+    forget_room_track(pico)
+    for k in range(30):  # round a 1 m pillar at 0.9 m: back at the start after 5.7 m
+        a = 2 * math.pi * k / 23
+        track_room(at(pico, 0.9 * math.cos(a), 0.9 * math.sin(a)))
+    assert circling(pico)
+    forget_room_track(pico)
+    assert not circling(pico)
+
+
+def test_the_crossing_depth_seen_at_the_corridor_end_scales_the_patterns() -> None:
+    pico = wall_view(ahead_m=0.75)  # a T's branch of 0.75 m seen from a 1.4 m stem's end
+    pico.memory.corridor_width_m = 1.4
+    mark_entry(pico)
+    assert pico.memory.crossing_depth_m == pytest.approx(0.75, abs=0.01)
+    assert pico.memory.pattern_width_m == pico.memory.crossing_depth_m
+    forget_crossing_depth(pico)
+    assert pico.memory.pattern_width_m == 1.4
+    mark_entry(wall_view())  # nothing near ahead (a crossing open ahead): the corridor's width
+    open_ahead = wall_view(far=30.0)
+    open_ahead.memory.corridor_width_m = 1.0
+    mark_entry(open_ahead)
+    assert open_ahead.memory.crossing_depth_m is None
+
+
+def test_room_is_its_own_situation_and_past_the_corridor_end_is_measured() -> None:
+    pico = wall_view()
+    pico.memory.extra.update(entry_xy=(0.0, 0.0), entry_t=0.0)
+    pico.memory.corridor_width_m = 1.0
+    assert not past_corridor_end(at(pico, 0.2, 0.0))
+    assert past_corridor_end(at(pico, 0.35, 0.0))
+    pico.situation = Situation(crossing="room")
+    assert situation_is(pico, "room") and not situation_is(pico, "t_crossing")
+
+
+def test_room_makes_for_the_outside_seen_through_a_gap_before_following_on() -> None:
+    pico = wall_view(right_m=0.4)
+    assert pico.percept is not None
+    ranges = pico.percept.ranges.copy()
+    gap = (np.degrees(ANGLES) > 30.0) & (np.degrees(ANGLES) < 50.0)  # nothing there: out
+    ranges[gap] = 30.0
+    pico.percept = Percept(0.0, Extrema((), ()), ranges, ANGLES, Pose(0.0, 0.0, 0.0))
+    assert open_bearing(pico, 20.0, 8.0) == pytest.approx(math.radians(40.0), abs=0.01)
+    assert follow_wall(pico).angular_z > 0.3  # left, towards it, not along the right wall
+    ranges[gap & (np.degrees(ANGLES) > 35.0)] = 3.0  # only 5°: a slit, not a way out
+    assert open_bearing(pico, 20.0, 8.0) is None

@@ -27,6 +27,14 @@ ANGLES = np.radians(-135.0 + 0.25 * np.arange(1081))
 FAR = 5.0  # m: a sector that looks into an opening
 WALL = 0.5  # m: a sector that sees a wall half a corridor width away
 DT = 0.025  # s: one scan at 40 Hz
+# The transition id of Drive Safe's ToSafety ("file:line"), as the runtime counts it.
+TO_SAFETY = "drive_safe.yaml:" + str(
+    next(
+        i
+        for i, line in enumerate((MACHINES_DIR / "drive_safe.yaml").read_text().splitlines(), 1)
+        if line.strip() == "- name: ToSafety"
+    )
+)
 
 
 class Scenes:
@@ -116,7 +124,7 @@ def test_bundled_machines_are_valid_and_drive_safe_is_included() -> None:
         "TimedOut",
     } <= names
     assert b.spec.drive_of(("DriveSafe", "ExitCrossing")) == 2
-    assert "drive_safe.yaml:117 Normal→Safety" in b.declared_transitions()
+    assert f"{TO_SAFETY} Normal→Safety" in b.declared_transitions()
     assert set(b.transition_counts) == set(b.declared_transitions())
 
 
@@ -190,7 +198,7 @@ def test_wall_too_close_from_each_drive_safe_state_goes_to_safety_and_back(
     b.step(close)
     assert b.state == f"DriveSafe_{state}"  # back to the state Safety interrupted
     assert b.states_visited[-2:] == ["DriveSafe_Safety", f"DriveSafe_{state}"]
-    assert b.transition_counts[f"drive_safe.yaml:117 {state}→Safety"] == 1
+    assert b.transition_counts[f"{TO_SAFETY} {state}→Safety"] == 1
 
 
 def test_dead_end_turns_back(behaviour: Behaviour) -> None:

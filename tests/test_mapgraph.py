@@ -239,7 +239,17 @@ def test_a_ring_explored_the_long_way_round_is_replayed_the_short_way(tmp_path, 
     maze = tmp_path / "ring.yaml"
     body = "".join(f"  {line}\n" for line in RING_GRID.splitlines())
     maze.write_text(f"name: ring\ncell_size_m: 1.0\nwall_thickness_m: 0.1\ngrid: |\n{body}")
-    code, explored = _run_json(capsys, str(maze), "--out", str(tmp_path / "explore"))
+    # Crossing by crossing only (no Room fallback): the ring's loop is closed at A as the seed's
+    # Mapper does it, which is what gives the graph its shortcut.
+    crossings_only = [
+        "--set",
+        "drive_safe.transitions.InRoom.conditions.crossing_unresolved.params.widths=100",
+        "--set",
+        "crossings.patterns.room.match.0.beyond=100",
+    ]
+    code, explored = _run_json(
+        capsys, str(maze), "--out", str(tmp_path / "explore"), *crossings_only
+    )
     assert code == 0 and explored["solved"] and not explored["collisions"]
     assert "back" in [c["choice"] for c in explored["crossings"]]  # turned round at A
     graph = explored["mapped_graph"]

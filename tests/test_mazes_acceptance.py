@@ -32,7 +32,10 @@ def test_pico_gets_out_of_the_maze_without_touching_a_wall(spec: MazeSpec) -> No
     assert row["solved"], row
     assert row["reason"] == "exit"
     assert row["collisions"] == 0, row
-    assert row["exploration_ratio"] is not None and row["exploration_ratio"] >= 0.9
+    # Never shorter than the tightest way out (through open areas PICO may cut the corners of
+    # the corridors' middles, so the graph distance itself is no lower bound)
+    assert row["exploration_ratio"] is not None
+    assert row["distance_m"] >= row["geodesic_path_m"], row
 
 
 def test_the_acceptance_set_is_deterministic_and_as_the_issue_asks() -> None:
@@ -74,7 +77,8 @@ def test_replaying_the_solution_drives_it_without_exploring(
     assert row["replay_error"] is None, row
     assert row["replay_solved"], row
     assert row["replay_collisions"] == 0, row
-    assert 0.9 <= row["replay_ratio"] <= max_ratio, row
+    assert row["replay_ratio"] <= max_ratio, row
+    assert row["replay_distance_m"] >= row["geodesic_path_m"], row
     assert row["replay_distance_m"] <= row["distance_m"], row  # no exploration this time
 
 

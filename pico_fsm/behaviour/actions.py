@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from pico_fsm.behaviour.compass import sample_drift, update_drift
-from pico_fsm.behaviour.controllers import pair_between_walls
+from pico_fsm.behaviour.controllers import nearest_in, pair_between_walls
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     corridor_state,
@@ -229,11 +229,29 @@ ENTRY_T = "entry_t"  # ... and when, s
 
 
 @action("mark_entry")
-def mark_entry(pico: Pico) -> None:
+def mark_entry(
+    pico: Pico, ahead_half_deg: float = 5.0, depth_min: float = 0.5, depth_max: float = 1.3
+) -> None:
     """Store where and when PICO left the corridor for a crossing (``crossing_unresolved`` and
-    the room's entry mouth read it)."""
+    the room's entry mouth read it), and the crossing's depth: the wall straight ahead
+    (±``ahead_half_deg``) seen from the corridor's end is as far as the crossing's arms are
+    wide. Within ``depth_min``–``depth_max`` × the corridor width it scales the crossing
+    patterns until PICO is between walls again (``Memory.pattern_width_m``); else the
+    corridor's width does (nothing near ahead; or a wall farther on: the end of an arm that
+    goes on ahead, which must not make the crossing look deeper than it is)."""
     pico.memory.extra[ENTRY_XY] = _odometry(pico)[0]
     pico.memory.extra[ENTRY_T] = pico.t
+    pico.memory.crossing_depth_m = None
+    width = pico.memory.corridor_width_m
+    ahead = nearest_in(pico, -ahead_half_deg, ahead_half_deg)
+    if width and ahead is not None and depth_min * width <= ahead[1] <= depth_max * width:
+        pico.memory.crossing_depth_m = ahead[1]
+
+
+@action("forget_crossing_depth")
+def forget_crossing_depth(pico: Pico) -> None:
+    """Between walls again: the crossing patterns scale by the corridor's width."""
+    pico.memory.crossing_depth_m = None
 
 
 @action("enter_room")
@@ -281,3 +299,45 @@ def restart_progress(pico: Pico) -> None:
         pico.memory.last_progress_xy = (pose.x, pose.y)
         pico.memory.last_progress_t = pico.t
         pico.memory.extra["progress_yaw"] = pose.yaw
+
+
+ROOM_TRACK = "room_track"  # memory.extra: the points Room has followed the wall through
+CIRCLING = "circling"  # memory.extra: True once that track closed on itself (an island)
+
+
+@action("track_room")
+def track_room(
+    pico: Pico, sample_m: float = 0.25, lap_tolerance_m: float = 0.3, min_lap_m: float = 3.0
+) -> None:
+    """Every tick in Room: keep the track of the wall followed (a point every ``sample_m``);
+    when PICO comes back within ``lap_tolerance_m`` of a point at least ``min_lap_m`` of track
+    behind, it has gone all round without a mouth: a free-standing wall (a pillar, an island
+    of a loop) — ``circling`` holds, and Room crosses to another wall."""
+    if pico.percept is None:
+        return
+    extra = pico.memory.extra
+    xy = _odometry(pico)[0]
+    track: list[tuple[float, float]] | None = extra.get(ROOM_TRACK)
+    if track is None:
+        extra[ROOM_TRACK] = [xy]
+        extra[CIRCLING] = False
+        return
+    if math.dist(track[-1], xy) < sample_m:
+        return
+    track.append(xy)
+    behind = int(min_lap_m / sample_m)
+    if len(track) > behind:
+        extra[CIRCLING] = any(math.dist(p, xy) <= lap_tolerance_m for p in track[:-behind])
+
+
+@action("forget_room_track")
+def forget_room_track(pico: Pico) -> None:
+    """Start Room's track afresh (a new room, or a new wall after crossing to it)."""
+    pico.memory.extra.pop(ROOM_TRACK, None)
+    pico.memory.extra[CIRCLING] = False
+
+
+@action("set_turn")
+def set_turn(pico: Pico, direction: str = "left") -> None:
+    """Choose a turn on the spot without the Mapper (``start_turn``/``turn_complete`` follow)."""
+    pico.memory.turn_choice = direction

@@ -12,6 +12,7 @@ import numpy as np
 
 from pico_fsm.behaviour.controllers import (
     TURN_TARGET_RAD,
+    nearest_in,
     pair_between_walls,
     turn_target_error,
     turned_rad,
@@ -186,9 +187,7 @@ def turn_complete(
     crossing = pico.memory.crossing
     if patterns is None or not patterns.has_turn_rules(crossing, choice):
         return turned >= target or to_axis is not None
-    return bool(
-        patterns.turn_complete(pico.percept, crossing, choice, pico.memory.corridor_width_m)
-    )
+    return bool(patterns.turn_complete(pico.percept, crossing, choice, pico.memory.pattern_width_m))
 
 
 @condition("going_ahead")
@@ -283,6 +282,16 @@ def away_from_crossing(pico: Pico, widths: float = 0.75, default_width_m: float 
     return math.dist((pose.x, pose.y), start) >= widths * width
 
 
+def _past_entry(pico: Pico, widths: float, min_distance_m: float, default_width_m: float) -> bool:
+    # Odometry's straight line from ``mark_entry`` (where the corridor ended), in widths.
+    start = pico.memory.extra.get("entry_xy")
+    if pico.percept is None or start is None:
+        return False
+    width = pico.memory.corridor_width_m or default_width_m
+    pose = pico.percept.odometry
+    return math.dist((pose.x, pose.y), start) >= max(min_distance_m, widths * width)
+
+
 @condition("crossing_unresolved")
 def crossing_unresolved(
     pico: Pico,
@@ -297,12 +306,65 @@ def crossing_unresolved(
 
     The distance is odometry's straight line from ``mark_entry``; the width the remembered one.
     """
-    extra = pico.memory.extra
-    start = extra.get("entry_xy")
-    if pico.percept is None or start is None:
-        return False
-    if pico.t - float(extra.get("entry_t", pico.t)) >= max_time_s:
+    entered_t = pico.memory.extra.get("entry_t")
+    if entered_t is not None and pico.t - float(entered_t) >= max_time_s:
         return True
-    width = pico.memory.corridor_width_m or default_width_m
-    pose = pico.percept.odometry
-    return math.dist((pose.x, pose.y), start) >= max(min_distance_m, widths * width)
+    return _past_entry(pico, widths, min_distance_m, default_width_m)
+
+
+@condition("past_corridor_end")
+def past_corridor_end(
+    pico: Pico, widths: float = 0.3, min_distance_m: float = 0.25, default_width_m: float = 1.0
+) -> bool:
+    """PICO has gone ``widths`` remembered corridor widths (at least ``min_distance_m``) past
+    where the corridor ended (``mark_entry``): far enough in to tell a room from a crossing."""
+    return _past_entry(pico, widths, min_distance_m, default_width_m)
+
+
+@condition("situation_is")
+def situation_is(pico: Pico, pattern: str = "room") -> bool:
+    """The crossing pattern matched this tick is ``pattern`` (crossings.yaml)."""
+    return pico.situation.crossing == pattern
+
+
+@condition("time_in_run_below")
+def time_in_run_below(pico: Pico, seconds: float = 0.05) -> bool:
+    """Less than ``seconds`` of simulated time since the run began (the start's view)."""
+    return pico.percept is not None and pico.t < seconds
+
+
+@condition("returning_to_room")
+def returning_to_room(pico: Pico) -> bool:
+    """The Mapper is driving back into a room from one of its mouths (see ``rooms.py``)."""
+    return bool(getattr(pico.mapper, "returning_to_room", False))
+
+
+@condition("at_dead_mouth")
+def at_dead_mouth(pico: Pico) -> bool:
+    """PICO is at a mouth of the room it is in that led to dead ends only (odometry within the
+    Mapper's loop tolerance of it): no corridor to explore there."""
+    mapper, p = pico.mapper, pico.percept
+    if p is None or not hasattr(mapper, "at_dead_mouth"):
+        return False
+    return bool(mapper.at_dead_mouth((p.odometry.x, p.odometry.y)))
+
+
+@condition("circling")
+def circling(pico: Pico) -> bool:
+    """Room's wall track has closed on itself with no mouth on the way (``track_room``)."""
+    return bool(pico.memory.extra.get("circling", False))
+
+
+@condition("wall_ahead")
+def wall_ahead(pico: Pico, distance_m: float = 0.35, half_deg: float = 20.0) -> bool:
+    """Something within ``distance_m`` in ±``half_deg`` ahead (valid averaged ranges)."""
+    near = nearest_in(pico, -half_deg, half_deg)
+    return near is not None and near[1] < distance_m
+
+
+@condition("followed_at_least")
+def followed_at_least(pico: Pico, distance_m: float = 0.5, sample_m: float = 0.25) -> bool:
+    """Room has followed its wall for ``distance_m`` (``track_room``'s track, a point every
+    ``sample_m``): a corridor pair seen before that is the one Room was just entered from."""
+    track = pico.memory.extra.get("room_track") or ()
+    return (len(track) - 1) * sample_m >= distance_m

@@ -388,13 +388,16 @@ def drive_out(
     return Twist(linear_x=speed_mps)
 
 
-def nearest_in(pico: Pico, lo_deg: float, hi_deg: float) -> tuple[float, float] | None:
-    """(angle rad, distance m) of the nearest valid averaged range with lo <= angle <= hi (deg)."""
+def nearest_in(
+    pico: Pico, lo_deg: float, hi_deg: float, ranges: np.ndarray | None = None
+) -> tuple[float, float] | None:
+    """(angle rad, distance m) of the nearest valid range with lo <= angle <= hi (deg): of the
+    averaged ranges, or of ``ranges`` (the same beams, e.g. ``safety_ranges``)."""
     p = pico.percept
     if p is None or not len(p.angles):
         return None
     beams = sector(p.angles, math.radians(lo_deg), math.radians(hi_deg))
-    values = np.asarray(p.ranges, dtype=float)[beams]
+    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)[beams]
     if not values.size:
         return None
     usable = np.isfinite(values)
@@ -407,11 +410,34 @@ def nearest_in(pico: Pico, lo_deg: float, hi_deg: float) -> tuple[float, float] 
     return float(p.angles[beams.start + i]), float(values[i])
 
 
+def open_bearing(
+    pico: Pico, beyond_m: float, min_deg: float, ranges: np.ndarray | None = None
+) -> float | None:
+    """The bearing (rad) of the middle of the widest run of valid beams reading beyond
+    ``beyond_m`` (nothing there: the outside, seen through the exit), if it spans ``min_deg``."""
+    p = pico.percept
+    if p is None or len(p.angles) < 2:
+        return None
+    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)
+    far = np.nan_to_num(values, nan=0.0) > beyond_m
+    if p.valid is not None and len(p.valid) == len(far):
+        far &= np.asarray(p.valid)
+    if not far.any():
+        return None
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], far.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2]  # runs [start, end)
+    k = int(np.argmax(ends - starts))
+    step = abs(float(p.angles[1] - p.angles[0]))
+    if (ends[k] - starts[k]) * step < math.radians(min_deg):
+        return None
+    return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
+
+
 @controller("follow_wall")
 def follow_wall(
     pico: Pico,
     side: str = "right",
-    distance_m: float = 0.45,
+    distance_m: float = 0.4,
     beta: float = 2.0,
     gain: float = 2.0,
     speed_mps: float = 0.2,
@@ -420,11 +446,18 @@ def follow_wall(
     slow_down: float = 0.6,
     wall_from_deg: float = 15.0,
     wall_to_deg: float = 135.0,
-    lost_beyond_m: float = 1.2,
+    lost_beyond_m: float = 2.0,
     front_half_deg: float = 20.0,
     front_turn_m: float = 0.6,
+    front_stop_m: float = 0.35,
+    corner_behind_deg: float = 100.0,
     turn_rps: float = 0.6,
     axis_gain: float = 2.0,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
+    exit_beyond_m: float = 20.0,
+    exit_min_deg: float = 8.0,
+    exit_gain: float = 1.5,
 ) -> Twist:
     """Room: follow the wall on ``side`` at ``distance_m`` (laser to wall), past every mouth.
 
@@ -432,21 +465,47 @@ def follow_wall(
     seed's law holds its bearing square to PICO (heading) and its distance (offset) with the
     exponential decay ψ_desired = asin(βe/√(1+β²e²)). Round the end of the wall (a corridor's
     mouth) the nearest point slides backwards and the same law turns PICO round it, into the
-    mouth. A wall ahead within ``front_turn_m`` (±``front_half_deg``): turn on the spot away from
-    the side (an inner corner of the room). No wall within ``lost_beyond_m`` on that side (the
-    middle of a room, the start): straight on along the maze axis until a wall comes up ahead.
+    mouth, even with a wall ahead (a mouth in a room's corner) unless it is nearer than
+    ``front_stop_m``. Otherwise a wall ahead within ``front_turn_m`` (±``front_half_deg``): turn
+    on the spot away from the side (an inner corner of the room). No wall within
+    ``lost_beyond_m`` on that side (the middle of a room, the start): straight on along the maze
+    axis until a wall comes up ahead. With a wall on the other side nearer than twice the
+    distance (a narrow mouth), it keeps to the middle between the two. The outside seen through
+    a gap — beams reading beyond ``exit_beyond_m`` over at least ``exit_min_deg`` — comes
+    first: it steers for the middle of that gap (ω = ``exit_gain`` · bearing).
     """
+    p = pico.percept
+    if p is None:
+        return STOP
+    # The end of a thin wall (a pillar's) reads too far in the averaged scan: as Safety does,
+    # take the raw scan's running median where it is markedly nearer.
+    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
     s = -1.0 if side == "right" else 1.0
-    front = nearest_in(pico, -front_half_deg, front_half_deg)
-    if front is not None and front[1] < front_turn_m:
-        return Twist(linear_x=0.0, angular_z=-s * turn_rps)
     lo, hi = wall_from_deg, wall_to_deg
-    wall = nearest_in(pico, -hi, -lo) if s < 0 else nearest_in(pico, lo, hi)
-    if wall is None or wall[1] > lost_beyond_m:
+    wall = nearest_in(pico, -hi, -lo, ranges) if s < 0 else nearest_in(pico, lo, hi, ranges)
+    if wall is not None and wall[1] > lost_beyond_m:
+        wall = None
+    # The followed wall ends beside PICO (its nearest point behind the side, past
+    # ``corner_behind_deg``): a mouth there, round the end into it, whatever lies ahead —
+    # unless something is nearer ahead than ``front_stop_m``.
+    rounding = wall is not None and s * wall[0] > math.radians(corner_behind_deg)
+    front = nearest_in(pico, -front_half_deg, front_half_deg, ranges)
+    # The outside seen through a gap (the exit): make for it, whatever wall is followed.
+    out = open_bearing(pico, exit_beyond_m, exit_min_deg, ranges)
+    if out is not None and (front is None or front[1] >= front_stop_m):
+        return drive(exit_gain * out, speed_mps, max_angular_rps, slow_down)
+    limit = front_stop_m if rounding else front_turn_m
+    if front is not None and front[1] < limit:
+        return Twist(linear_x=0.0, angular_z=-s * turn_rps)
+    if wall is None:
         return straight_on(pico, axis_gain, speed_mps, max_angular_rps)
     theta, d = wall
+    # A wall as near on the other side (a corridor narrower than twice the distance): keep to
+    # its middle instead.
+    other = nearest_in(pico, lo, hi, ranges) if s < 0 else nearest_in(pico, -hi, -lo, ranges)
+    target = distance_m if other is None else min(distance_m, 0.5 * (d + other[1]))
     toward = s * (s * HALF_PI - theta)  # + = PICO points towards the wall
-    desired = desired_heading(d - distance_m, beta, math.radians(max_heading_deg))
+    desired = desired_heading(d - target, beta, math.radians(max_heading_deg))
     return drive(-s * gain * (toward - desired), speed_mps, max_angular_rps, slow_down)
 
 
@@ -458,3 +517,11 @@ def back_off(pico: Pico, speed_mps: float = 0.1, angular_rps: float = 0.4) -> Tw
     if near is None:
         return Twist(linear_x=-speed_mps)
     return Twist(linear_x=-speed_mps, angular_z=-math.copysign(angular_rps, near[0]))
+
+
+@controller("straight_ahead")
+def straight_ahead(
+    pico: Pico, speed_mps: float = 0.2, axis_gain: float = 2.0, max_angular_rps: float = 0.8
+) -> Twist:
+    """Straight on, along the maze axis when the heading reference is known (across a room)."""
+    return straight_on(pico, axis_gain, speed_mps, max_angular_rps)

@@ -168,7 +168,7 @@ class Mapper(RoomMapping):
         self._awaiting = True  # at the top node's centre, its turn not yet made
         self._returning = False  # driving back to the top node
         self._loop_uturn = False  # at a recognised crossing: must turn back
-        self._room_pass = False  # at a room's mouth, returning: on into the room
+        self._room_pass = ""  # returning to a room, at a crossing on the way: the way on
         self._choice: str | None = None  # decided at the current crossing ...
         self._choice_by = ""  # ... by this strategy
         self.loops: list[LoopClosure] = []
@@ -238,8 +238,10 @@ class Mapper(RoomMapping):
                 self._returning = False
                 log.debug("mapper: missed crossing found returning, %s", self._nodes[-1].code())
                 return
-            if self._nodes[-1].room:  # the mouth back into the room: drive on into it
-                self._room_pass, self._awaiting, self._choice = True, True, None
+            if self._nodes[-1].room:  # on the way back into the room: drive on towards it
+                ways = [SLOTS[s] for s in (1, 2, 3) if arrival[s] == OPEN]
+                self._room_pass = "ahead" if "ahead" in ways or len(ways) != 1 else ways[0]
+                self._awaiting, self._choice = True, None
                 return
             self._arrive_back(arrival)
             return
@@ -265,7 +267,7 @@ class Mapper(RoomMapping):
         if self._loop_uturn:
             return "back"
         if self._room_pass:
-            return "ahead"
+            return self._room_pass
         if not self._awaiting:
             raise RuntimeError("Mapper.choose() called away from a crossing (call arrive first)")
         name = strategy or self.strategy
@@ -298,7 +300,7 @@ class Mapper(RoomMapping):
             self._loop_uturn, self._returning = False, True
             return
         if self._room_pass:  # still returning: back in the room, the mouth's branch ends (4)
-            self._room_pass, self._awaiting, self._choice = False, False, None
+            self._room_pass, self._awaiting, self._choice = "", False, None
             return
         if not self._awaiting:
             raise RuntimeError("Mapper.turned() called away from a crossing (call arrive first)")

@@ -27,9 +27,19 @@ class Memory:
     yaw_drift_rad: float | None = None
     last_progress_t: float = 0.0  # for stuck detection
     last_progress_xy: tuple[float, float] = (0.0, 0.0)
+    # The crossing's own depth (the far wall ahead, seen where the corridor ended): the width the
+    # crossing patterns are scaled by there, when the crossing's arms are narrower or wider
+    # than the corridor PICO came by. None: the corridor's width.
+    crossing_depth_m: float | None = None
     counts: dict[str, int] = field(default_factory=dict)  # the ``count`` action's counters
     time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
+
+    @property
+    def pattern_width_m(self) -> float | None:
+        """The width the crossing patterns are scaled by: the crossing's depth in a crossing,
+        else the remembered corridor width."""
+        return self.crossing_depth_m or self.corridor_width_m
 
 
 @dataclass(repr=False)

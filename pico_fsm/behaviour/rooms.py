@@ -67,6 +67,21 @@ class RoomMapping:
     loops: list[LoopClosure]
     loop_tolerance_m: float
 
+    @property
+    def returning_to_room(self) -> bool:
+        """Driving back from a mouth that led to dead ends only, into the room on top."""
+        return self._returning and bool(self._nodes) and self._nodes[-1].room
+
+    def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
+        """Whether ``xy`` lies at a mouth of the room on top that led to dead ends only (the
+        corridor just driven back out of: Room follows the wall on past it)."""
+        top = self._nodes[-1] if self._nodes else None
+        if top is None or not top.room:
+            return False
+        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
+        i = nearest_mouth(top.mouths, (float(xy[0]), float(xy[1])), tol)
+        return i is not None and top.mouths[i].state == DEAD_END
+
     def enter_room(self, entry_xy: XY) -> None:
         """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended)."""
         entry = (float(entry_xy[0]), float(entry_xy[1]))

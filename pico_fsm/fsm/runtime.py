@@ -94,7 +94,7 @@ class Behaviour:
         pico.percept = percept
         if self.crossings is not None:
             pico.situation = self.crossings.match(
-                percept, corridor_width_m=pico.memory.corridor_width_m
+                percept, corridor_width_m=getattr(pico.memory, "pattern_width_m", None)
             )
         if self.finished is None:
             drive_before = self.drive
