@@ -17,7 +17,12 @@ from pico_fsm.behaviour.controllers import (
     turn_target_error,
     turned_rad,
 )
-from pico_fsm.behaviour.geometry import nearest_obstacle, safety_ranges, sector, wrap_angle
+from pico_fsm.behaviour.geometry import (
+    nearest_obstacle,
+    percept_safety_ranges,
+    sector,
+    wrap_angle,
+)
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.fsm.registry import condition
 
@@ -87,7 +92,7 @@ def _nearest_m(
     if pico.percept is None:
         return math.inf
     p = pico.percept
-    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
+    ranges = percept_safety_ranges(p, raw_window_deg, corner_margin_m)
     near = nearest_obstacle(p.extrema.minima, ranges, p.angles, math.radians(view_deg))
     return near[1] if near is not None else math.inf
 

@@ -30,7 +30,7 @@ from pico_fsm.behaviour.geometry import (
     nearest_to_angle,
     one_wall_state,
     pair_state,
-    safety_ranges,
+    percept_safety_ranges,
     sector,
     wall_feet,
     wall_pair,
@@ -349,7 +349,7 @@ def safety_escape(
     if p is None:
         return STOP
     # The same ranges as wall_too_close: escape from the wall end that triggered Safety.
-    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
+    ranges = percept_safety_ranges(p, raw_window_deg, corner_margin_m)
     near = nearest_obstacle(_minima(pico, max_distance_m), ranges, p.angles, math.radians(view_deg))
     if near is None or near[1] > max_distance_m:
         return STOP
@@ -479,7 +479,7 @@ def follow_wall(
         return STOP
     # The end of a thin wall (a pillar's) reads too far in the averaged scan: as Safety does,
     # take the raw scan's running median where it is markedly nearer.
-    ranges = safety_ranges(p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m)
+    ranges = percept_safety_ranges(p, raw_window_deg, corner_margin_m)
     s = -1.0 if side == "right" else 1.0
     lo, hi = wall_from_deg, wall_to_deg
     wall = nearest_in(pico, -hi, -lo, ranges) if s < 0 else nearest_in(pico, lo, hi, ranges)

@@ -300,3 +300,29 @@ def safety_ranges(
     nearer = averaged[candidates] - median > corner_margin_m
     out[candidates[nearer]] = median[nearer]
     return out
+
+
+# The safety ranges of the latest percept, by their parameters: Safety's guards, its controller
+# and Room's wall follower ask for the same ones every tick.
+class _SafetyMemo:
+    def __init__(self) -> None:
+        self.percept: Percept | None = None
+        self.ranges: dict[tuple[float, float], np.ndarray] = {}
+
+
+_SAFETY_MEMO = _SafetyMemo()
+
+
+def percept_safety_ranges(
+    percept: Percept, raw_window_deg: float, corner_margin_m: float
+) -> np.ndarray:
+    """:func:`safety_ranges` of ``percept``, computed once per percept and parameters."""
+    if _SAFETY_MEMO.percept is not percept:
+        _SAFETY_MEMO.percept, _SAFETY_MEMO.ranges = percept, {}
+    key = (raw_window_deg, corner_margin_m)
+    if key not in _SAFETY_MEMO.ranges:
+        p = percept
+        _SAFETY_MEMO.ranges[key] = safety_ranges(
+            p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m
+        )
+    return _SAFETY_MEMO.ranges[key]
