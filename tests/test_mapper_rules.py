@@ -426,8 +426,10 @@ def test_choose_twice_at_one_crossing_gives_the_same_answer() -> None:
     with pytest.raises(ReplayError, match="left"):
         plan.choose(openings={"right", "back"})
     assert plan.choose() == "left"  # the arrival's own openings allow it
-    with pytest.raises(ReplayError, match="dead end"):
-        plan.dead_end()
+    # A dead end is no error: following a room's wall, the replay goes into every mouth too.
+    left = plan.remaining
+    plan.dead_end()
+    assert plan.remaining == left  # nothing of the solution used up
 
 
 def test_a_straight_corridor_is_not_a_node() -> None:

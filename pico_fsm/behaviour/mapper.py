@@ -665,7 +665,10 @@ class ReplayPlan:
         self._arrived = None
 
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
-        raise ReplayError("replay: met a dead end; the stored solution is not for this maze")
+        # The solution has no dead end, but following a room's wall goes into every mouth (the
+        # replay drives rooms as exploring did): turn back and follow on.
+        log.debug("replay: a dead end at %s (a room's mouth followed into); back", position_xy)
+        self._current = None
 
 
 def _way_on(xy: XY, seen: set[str] | frozenset[str] | None) -> str:
