@@ -67,7 +67,7 @@ def test_no_wall_near_drives_straight_on_to_find_one() -> None:
 
 def test_a_crossing_is_unresolved_once_pico_drove_past_where_its_centre_would_be() -> None:
     pico = wall_view()
-    pico.memory.extra.update(entry_xy=(0.0, 0.0), entry_t=0.0)
+    pico.memory.entry_xy, pico.memory.entry_t = (0.0, 0.0), 0.0
     pico.memory.corridor_width_m = 1.0
     assert not crossing_unresolved(pico)
     moved = Percept(2.0, Extrema((), ()), pico.percept.ranges, ANGLES, Pose(1.4, 0.0, 0.0))  # type: ignore[union-attr]
@@ -119,7 +119,7 @@ def test_the_crossing_depth_seen_at_the_corridor_end_scales_the_patterns() -> No
 
 def test_room_is_its_own_situation_and_past_the_corridor_end_is_measured() -> None:
     pico = wall_view()
-    pico.memory.extra.update(entry_xy=(0.0, 0.0), entry_t=0.0)
+    pico.memory.entry_xy, pico.memory.entry_t = (0.0, 0.0), 0.0
     pico.memory.corridor_width_m = 1.0
     assert not past_corridor_end(at(pico, 0.2, 0.0))
     assert past_corridor_end(at(pico, 0.35, 0.0))

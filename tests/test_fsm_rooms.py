@@ -32,7 +32,7 @@ def test_spawned_in_a_room_pico_follows_the_wall_and_crosses_away_from_an_island
     b.step(view(0.0))
     assert b.state == "DriveSafe_Room" and b.pico.mapper.nodes == [[3, 0, 1, 0]]
     assert b.pico.command.linear_x > 0.0
-    b.pico.memory.extra["circling"] = True  # as track_room finds after a lap with no mouth
+    b.pico.memory.circling = True  # as track_room finds after a lap with no mouth
     b.step(view(0.025))
     assert b.state == "DriveSafe_RoomTurn" and b.pico.command.angular_z > 0.0  # away: left
     t, yaw = 0.05, 0.0
@@ -45,5 +45,5 @@ def test_spawned_in_a_room_pico_follows_the_wall_and_crosses_away_from_an_island
     assert b.state == "DriveSafe_CrossRoom" and b.pico.command.linear_x > 0.0
     b.step(view(t + 0.025, yaw_deg=yaw, ahead_m=0.3))  # the next wall
     assert b.state == "DriveSafe_Room"
-    extra = b.pico.memory.extra  # a new wall: its track starts afresh
-    assert len(extra["room_track"]) == 1 and extra["circling"] is False
+    mem = b.pico.memory  # a new wall: its track starts afresh
+    assert mem.room_track is not None and len(mem.room_track) == 1 and mem.circling is False

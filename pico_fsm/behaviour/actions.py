@@ -224,8 +224,6 @@ def mark_crossing(pico: Pico) -> None:
     pico.memory.extra[CROSSING_XY] = _odometry(pico)[0]
 
 
-ENTRY_XY = "entry_xy"  # memory.extra: where Enter Crossing began (the corridor's end), m
-ENTRY_T = "entry_t"  # ... and when, s
 
 
 @action("mark_entry")
@@ -239,8 +237,8 @@ def mark_entry(
     patterns until PICO is between walls again (``Memory.pattern_width_m``); else the
     corridor's width does (nothing near ahead; or a wall farther on: the end of an arm that
     goes on ahead, which must not make the crossing look deeper than it is)."""
-    pico.memory.extra[ENTRY_XY] = _odometry(pico)[0]
-    pico.memory.extra[ENTRY_T] = pico.t
+    pico.memory.entry_xy = _odometry(pico)[0]
+    pico.memory.entry_t = pico.t
     pico.memory.crossing_depth_m = None
     width = pico.memory.corridor_width_m
     ahead = nearest_in(pico, -ahead_half_deg, ahead_half_deg)
@@ -259,7 +257,8 @@ def enter_room(pico: Pico) -> None:
     """In a room: tell the Mapper (entered where Enter Crossing began: the room's mouth)."""
     mapper = pico.mapper
     if mapper is not None and hasattr(mapper, "enter_room"):
-        mapper.enter_room(pico.memory.extra.get(ENTRY_XY, _odometry(pico)[0]))
+        entry = pico.memory.entry_xy
+        mapper.enter_room(entry if entry is not None else _odometry(pico)[0])
 
 
 @action("leave_room")
@@ -301,8 +300,6 @@ def restart_progress(pico: Pico) -> None:
         pico.memory.extra["progress_yaw"] = pose.yaw
 
 
-ROOM_TRACK = "room_track"  # memory.extra: the points Room has followed the wall through
-CIRCLING = "circling"  # memory.extra: True once that track closed on itself (an island)
 
 
 @action("track_room")
@@ -315,26 +312,24 @@ def track_room(
     of a loop) — ``circling`` holds, and Room crosses to another wall."""
     if pico.percept is None:
         return
-    extra = pico.memory.extra
+    mem = pico.memory
     xy = _odometry(pico)[0]
-    track: list[tuple[float, float]] | None = extra.get(ROOM_TRACK)
+    track = mem.room_track
     if track is None:
-        extra[ROOM_TRACK] = [xy]
-        extra[CIRCLING] = False
+        mem.room_track, mem.circling = [xy], False
         return
     if math.dist(track[-1], xy) < sample_m:
         return
     track.append(xy)
     behind = int(min_lap_m / sample_m)
     if len(track) > behind:
-        extra[CIRCLING] = any(math.dist(p, xy) <= lap_tolerance_m for p in track[:-behind])
+        mem.circling = any(math.dist(p, xy) <= lap_tolerance_m for p in track[:-behind])
 
 
 @action("forget_room_track")
 def forget_room_track(pico: Pico) -> None:
     """Start Room's track afresh (a new room, or a new wall after crossing to it)."""
-    pico.memory.extra.pop(ROOM_TRACK, None)
-    pico.memory.extra[CIRCLING] = False
+    pico.memory.room_track, pico.memory.circling = None, False
 
 
 @action("set_turn")

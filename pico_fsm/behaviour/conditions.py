@@ -289,7 +289,7 @@ def away_from_crossing(pico: Pico, widths: float = 0.75, default_width_m: float 
 
 def _past_entry(pico: Pico, widths: float, min_distance_m: float, default_width_m: float) -> bool:
     # Odometry's straight line from ``mark_entry`` (where the corridor ended), in widths.
-    start = pico.memory.extra.get("entry_xy")
+    start = pico.memory.entry_xy
     if pico.percept is None or start is None:
         return False
     width = pico.memory.corridor_width_m or default_width_m
@@ -311,8 +311,8 @@ def crossing_unresolved(
 
     The distance is odometry's straight line from ``mark_entry``; the width the remembered one.
     """
-    entered_t = pico.memory.extra.get("entry_t")
-    if entered_t is not None and pico.t - float(entered_t) >= max_time_s:
+    entered_t = pico.memory.entry_t
+    if entered_t is not None and pico.t - entered_t >= max_time_s:
         return True
     return _past_entry(pico, widths, min_distance_m, default_width_m)
 
@@ -357,7 +357,7 @@ def at_dead_mouth(pico: Pico) -> bool:
 @condition("circling")
 def circling(pico: Pico) -> bool:
     """Room's wall track has closed on itself with no mouth on the way (``track_room``)."""
-    return bool(pico.memory.extra.get("circling", False))
+    return pico.memory.circling
 
 
 @condition("wall_ahead")
@@ -371,5 +371,5 @@ def wall_ahead(pico: Pico, distance_m: float = 0.35, half_deg: float = 20.0) -> 
 def followed_at_least(pico: Pico, distance_m: float = 0.5, sample_m: float = 0.25) -> bool:
     """Room has followed its wall for ``distance_m`` (``track_room``'s track, a point every
     ``sample_m``): a corridor pair seen before that is the one Room was just entered from."""
-    track = pico.memory.extra.get("room_track") or ()
+    track = pico.memory.room_track or ()
     return (len(track) - 1) * sample_m >= distance_m

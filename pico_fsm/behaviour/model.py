@@ -32,6 +32,12 @@ class Memory:
     # than the corridor PICO came by. None: the corridor's width.
     crossing_depth_m: float | None = None
     counts: dict[str, int] = field(default_factory=dict)  # the ``count`` action's counters
+    # Where and when Enter Crossing began (the corridor's end: ``mark_entry``), m and s.
+    entry_xy: tuple[float, float] | None = None
+    entry_t: float | None = None
+    # Room's wall track (``track_room``: a point every sample) and whether it closed on itself.
+    room_track: list[tuple[float, float]] | None = None
+    circling: bool = False
     time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
 
