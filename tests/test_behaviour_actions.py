@@ -76,7 +76,7 @@ def test_balanced_alternates_and_random_uses_the_run_generator() -> None:
 
     def draws(seed: int) -> list[str]:
         p = Pico(situation=FOUR_WAY)
-        p.memory.extra["rng"] = np.random.default_rng(seed)
+        p.memory.rng = np.random.default_rng(seed)
         out = []
         for _ in range(12):
             a.choose_direction(p, strategy="random")

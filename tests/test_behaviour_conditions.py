@@ -196,7 +196,7 @@ def test_clear_of_walls_releases_in_the_middle_of_a_narrow_corridor() -> None:
 def test_away_from_crossing_after_three_quarters_of_a_width() -> None:
     pico = Pico(percept=percept_of(pose=Pose(0.0, 0.0, 0.0)))
     assert not c.away_from_crossing(pico)  # no crossing centre marked yet
-    pico.memory.extra["crossing_xy"] = (0.0, 0.0)
+    pico.memory.crossing_xy = (0.0, 0.0)
     pico.memory.corridor_width_m = 1.0
     pico.percept = percept_of(pose=Pose(0.7, 0.0, 0.0))
     assert not c.away_from_crossing(pico)

@@ -22,8 +22,6 @@ from pico_fsm.behaviour.strategies import SIDES, make_strategy
 
 log = logging.getLogger(__name__)
 
-RNG_KEY = "rng"  # memory.extra: the run's seeded numpy Generator (set by the runtime)
-STRATEGY_KEY = "strategy:"  # memory.extra prefix: strategy objects used without a mapper
 
 
 @library.action("remember_width")
@@ -74,15 +72,14 @@ def _choosable(pico: Pico) -> list[str]:
 
 
 def _rng(pico: Pico) -> Any:
-    return pico.memory.extra.get(RNG_KEY)
+    return pico.memory.rng
 
 
 def _by_strategy(pico: Pico, strategy: str, options: list[str]) -> str:
-    key = STRATEGY_KEY + strategy
-    chooser = pico.memory.extra.get(key)
+    chooser = pico.memory.strategies.get(strategy)
     if chooser is None:
         chooser = make_strategy(strategy, _rng(pico))
-        pico.memory.extra[key] = chooser
+        pico.memory.strategies[strategy] = chooser
     choice = chooser.choose(options)
     chooser.taken(choice)
     return choice
@@ -241,13 +238,10 @@ def mark_state_entry(pico: Pico) -> None:
     pico.state_entered_t = pico.t
 
 
-CROSSING_XY = "crossing_xy"  # memory.extra: odometry position of the last crossing centre
-
-
 @library.action("mark_crossing")
 def mark_crossing(pico: Pico) -> None:
     """Store the odometry position of this crossing centre (``away_from_crossing`` reads it)."""
-    pico.memory.extra[CROSSING_XY] = _odometry(pico)[0]
+    pico.memory.crossing_xy = _odometry(pico)[0]
 
 
 @library.action("mark_entry")
@@ -323,7 +317,7 @@ def restart_progress(pico: Pico) -> None:
         pose = pico.percept.odometry
         pico.memory.last_progress_xy = (pose.x, pose.y)
         pico.memory.last_progress_t = pico.t
-        pico.memory.extra["progress_yaw"] = pose.yaw
+        pico.memory.last_progress_yaw = pose.yaw
 
 
 @library.action("track_room")

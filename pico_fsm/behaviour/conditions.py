@@ -26,8 +26,6 @@ from pico_fsm.behaviour.geometry import (
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
 
-PROGRESS_YAW = "progress_yaw"  # memory.extra: odometry yaw at the last progress (stuck)
-
 
 def _between(
     pico: Pico,
@@ -237,14 +235,14 @@ def stuck(
         return False
     mem = pico.memory
     pose = pico.percept.odometry
-    yaw0 = float(mem.extra.get(PROGRESS_YAW, pose.yaw))
+    yaw0 = pose.yaw if mem.last_progress_yaw is None else mem.last_progress_yaw
     moved = math.dist((pose.x, pose.y), mem.last_progress_xy) >= min_progress_m
     turned = abs(wrap_angle(pose.yaw - yaw0)) >= math.radians(min_turn_deg)
-    if moved or turned or pico.t < mem.last_progress_t or PROGRESS_YAW not in mem.extra:
+    if moved or turned or pico.t < mem.last_progress_t or mem.last_progress_yaw is None:
         # Progress (or a new episode): restart the window from here.
         mem.last_progress_xy = (pose.x, pose.y)
         mem.last_progress_t = pico.t
-        mem.extra[PROGRESS_YAW] = pose.yaw
+        mem.last_progress_yaw = pose.yaw
         return False
     return pico.t - mem.last_progress_t > window_s
 
@@ -293,7 +291,7 @@ def away_from_crossing(pico: Pico, widths: float = 0.75, default_width_m: float 
     """
     if pico.percept is None:
         return False
-    start = pico.memory.extra.get("crossing_xy")
+    start = pico.memory.crossing_xy
     if start is None:
         return False
     width = pico.memory.corridor_width_m or default_width_m

@@ -28,6 +28,8 @@ class Memory:
     yaw_drift_rad: float | None = None
     last_progress_t: float = 0.0  # for stuck detection
     last_progress_xy: tuple[float, float] = (0.0, 0.0)
+    last_progress_yaw: float | None = None  # odometry yaw at the last progress (a turn is progress)
+    crossing_xy: tuple[float, float] | None = None  # odometry position of the last crossing centre
     # The crossing's own depth (the far wall ahead, seen where the corridor ended): the width the
     # crossing patterns are scaled by there, when the crossing's arms are narrower or wider
     # than the corridor PICO came by. None: the corridor's width.
@@ -45,6 +47,9 @@ class Memory:
     # none decides twice) and what happened there (the run summary's signs.obeyed).
     signs_used: set[tuple[str, float, float]] = field(default_factory=set)
     signs_decided: list[dict[str, Any]] = field(default_factory=list)
+    # Strategy objects used without a mapper (``choose_direction``), one per strategy name.
+    strategies: dict[str, Any] = field(default_factory=dict)
+    rng: Any = None  # the run's seeded numpy Generator (set by the runtime)
     extra: dict[str, Any] = field(default_factory=dict)  # anything a new callable needs
 
     @property

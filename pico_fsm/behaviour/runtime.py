@@ -86,7 +86,7 @@ class Behaviour(Runner):
             return Model()
         mapper = self.mapper_factory() if self.mapper_factory is not None else None
         pico = Pico(mapper=mapper, crossings=self.crossings)
-        pico.memory.extra["rng"] = self.rng
+        pico.memory.rng = self.rng
         return pico
 
     def reset(self) -> None:
