@@ -249,7 +249,7 @@ class Session:
         factory = behaviour_factory or Behaviour.load
         extra: dict[str, Any] = {"laser_geometry": sim_config.laser}
         if replay is not None:  # drive the stored solution instead of exploring
-            from pico_fsm.behaviour.mapper import ReplayPlan
+            from pico_fsm.behaviour.replay import ReplayPlan
 
             extra["mapper_factory"] = lambda: ReplayPlan(replay, replay_poses, graph=replay_graph)
         if machine is not None:
@@ -416,10 +416,11 @@ def run_episode(
     ep.collisions = [_collision_dict(c) for c in world.collisions]
     ep.min_clearance_m = world.min_clearance_m
     ep.crossings = list(behaviour.crossings_log)
+    from pico_fsm.behaviour.map_summary import map_summary
+
     mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
-    ep.final_map = [list(map(int, n)) for n in mapper.nodes] if mapper is not None else []
-    ep.final_map_poses = _poses_of(mapper)
-    ep.mapped_graph = _graph_of(mapper, world.odometry if ep.solved else None)
+    out_at = (world.odometry.x, world.odometry.y) if ep.solved else None
+    ep.final_map, ep.final_map_poses, ep.mapped_graph = map_summary(mapper, out_at)
     ep.states_visited = list(behaviour.states_visited)
     ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
@@ -427,25 +428,6 @@ def run_episode(
     n = max(ep.ticks, 1)
     ep.stage_ms_per_tick = {k: round(1000 * v / n, 4) for k, v in stage.items()}
     return ep
-
-
-def _poses_of(mapper: Any) -> list[list[float] | None]:
-    """The Mapper's node poses, rounded for the summary (a replay plan has none of its own)."""
-    poses = getattr(mapper, "poses", None)
-    if poses is None:
-        return []
-    return [None if p is None else [round(p[0], 3), round(p[1], 3), int(p[2])] for p in poses()]
-
-
-def _graph_of(mapper: Any, out_at: Pose | None) -> dict[str, Any] | None:
-    """The mapper's mapped graph for the summary, its exit edge ending where PICO got out
-    (odometry); a replay's is the graph it drove over."""
-    graph = getattr(mapper, "graph", None)
-    if graph is None:
-        return None
-    if out_at is not None and graph.exit is None:
-        graph.exit_at((out_at.x, out_at.y))
-    return graph.to_dict()
 
 
 def _rounded(value: float | None, digits: int = 4) -> float | None:

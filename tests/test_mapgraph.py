@@ -28,8 +28,10 @@ from test_mapper_walk import (
     walk,
 )
 
+from pico_fsm.behaviour.map_summary import replay_from_summary
 from pico_fsm.behaviour.mapgraph import MapGraph
-from pico_fsm.behaviour.mapper import Mapper, ReplayPlan, replay_from_summary
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.replay import ReplayPlan
 
 STEP = {E: (1.0, 0.0), N: (0.0, 1.0), W: (-1.0, 0.0), S: (0.0, -1.0)}
 

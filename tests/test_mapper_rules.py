@@ -8,13 +8,9 @@ import numpy as np
 import pytest
 
 from pico_fsm.behaviour.loops import find_revisit
-from pico_fsm.behaviour.mapper import (
-    Mapper,
-    MapperParams,
-    ReplayError,
-    ReplayPlan,
-    replay_from_summary,
-)
+from pico_fsm.behaviour.map_summary import replay_from_summary
+from pico_fsm.behaviour.mapper import Mapper, MapperParams
+from pico_fsm.behaviour.replay import ReplayError, ReplayPlan
 from pico_fsm.behaviour.strategies import STRATEGIES, make_strategy
 from pico_fsm.config import build, load_yaml_text
 from pico_fsm.errors import InputError

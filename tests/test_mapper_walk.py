@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
-from pico_fsm.behaviour.mapper import Mapper, ReplayPlan
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.replay import ReplayPlan
 from pico_fsm.behaviour.strategies import STRATEGIES
 
 DEAD, EXIT = "dead", "exit"

@@ -23,7 +23,6 @@ from pico_fsm.behaviour.strategies import SIDES, make_strategy
 log = logging.getLogger(__name__)
 
 
-
 @library.action("remember_width")
 def remember_width(
     pico: Pico,
@@ -163,10 +162,8 @@ def choose_direction(
         return
     mapper = pico.mapper
     if mapper is not None and code is not None:
-        if hasattr(mapper, "loop_tolerance_m"):  # the YAML's value, not the Mapper's default
-            mapper.loop_tolerance_m = float(loop_tolerance_m)
-        if hasattr(mapper, "return_tolerance_m"):
-            mapper.return_tolerance_m = float(return_tolerance_m)
+        mapper.loop_tolerance_m = float(loop_tolerance_m)  # the YAML's, not the default
+        mapper.return_tolerance_m = float(return_tolerance_m)
         xy, yaw = _odometry(pico)
         mapper.arrive(code, xy, heading_rad=yaw)
         prefer = (
@@ -276,7 +273,7 @@ def enter_room(pico: Pico) -> None:
     if pico.previous_state == "Blind":
         return  # back after a moment of unusable laser view: the same room, not a new one
     mapper = pico.mapper
-    if mapper is not None and hasattr(mapper, "enter_room"):
+    if mapper is not None:
         entry = pico.memory.entry_xy
         mapper.enter_room(entry if entry is not None else _odometry(pico)[0])
 
@@ -285,7 +282,7 @@ def enter_room(pico: Pico) -> None:
 def leave_room(pico: Pico) -> None:
     """Out of the room into a corridor (a wall pair again): tell the Mapper which mouth."""
     mapper = pico.mapper
-    if mapper is not None and hasattr(mapper, "leave_room"):
+    if mapper is not None:
         mapper.leave_room(_odometry(pico)[0])
 
 

@@ -353,7 +353,7 @@ def time_in_run_below(pico: Pico, seconds: float = 0.05) -> bool:
 @library.condition("returning_to_room")
 def returning_to_room(pico: Pico) -> bool:
     """The Mapper is driving back into a room from one of its mouths (see ``rooms.py``)."""
-    return bool(getattr(pico.mapper, "returning_to_room", False))
+    return pico.mapper is not None and pico.mapper.returning_to_room
 
 
 @library.condition("at_dead_mouth")
@@ -361,7 +361,7 @@ def at_dead_mouth(pico: Pico) -> bool:
     """PICO is at a mouth of the room it is in that led to dead ends only (odometry within the
     Mapper's loop tolerance of it): no corridor to explore there."""
     mapper, p = pico.mapper, pico.percept
-    if p is None or not hasattr(mapper, "at_dead_mouth"):
+    if p is None or mapper is None:
         return False
     return bool(mapper.at_dead_mouth((p.odometry.x, p.odometry.y)))
 

@@ -9,10 +9,13 @@ simulator object: the same model runs on any source of ``Percept`` values.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pico_fsm.fsm.model import Model
 from pico_fsm.messages import Percept, Situation
+
+if TYPE_CHECKING:
+    from pico_fsm.behaviour.mapping import CrossingMap
 
 
 @dataclass
@@ -66,5 +69,5 @@ class Pico(Model):
     percept: Percept | None = None
     situation: Situation = field(default_factory=Situation)
     memory: Memory = field(default_factory=Memory)
-    mapper: Any = None  # pico_fsm.behaviour.mapper.Mapper
+    mapper: CrossingMap | None = None  # the exploring Mapper, or a replay plan
     crossings: Any = None  # the crossing patterns loaded from machines/crossings.yaml

@@ -168,6 +168,6 @@ def fov_of(laser_geometry: Any, module: Any) -> tuple[float, float] | None:
 
 
 def default_mapper_factory(rng: np.random.Generator | None) -> Callable[[], Any]:
-    """A factory of fresh ``pico_fsm.behaviour.mapper.Mapper`` objects."""
+    """A factory of fresh ``pico_fsm.behaviour.mapper.Mapper`` objects (a ``CrossingMap``)."""
     mapper_cls = importlib.import_module("pico_fsm.behaviour.mapper").Mapper
     return lambda: mapper_cls(rng=rng)

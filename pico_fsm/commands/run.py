@@ -228,7 +228,7 @@ def _load_replay(path: Path) -> tuple[list[list[int]], list | None, dict | None]
             Location(str(path), 1, 1), "has no 'final_map' list of 4-int nodes to replay"
         )
     poses, graph = data.get("final_map_poses"), data.get("mapped_graph")
-    from pico_fsm.behaviour.mapper import ReplayPlan
+    from pico_fsm.behaviour.replay import ReplayPlan
 
     try:
         ReplayPlan(nodes, poses, graph=graph)

@@ -1,0 +1,297 @@
+"""The replay plan: drive a stored way out again, without exploring (``pico-fsm run --replay``).
+
+A :class:`ReplayPlan` stands in for the exploring Mapper in ``Pico.mapper`` (both follow
+``pico_fsm.behaviour.mapping.CrossingMap``): at each crossing Decision Making arrives at, it
+answers the direction the stored solution took there. The solution is the shortest way over the
+summary's ``mapped_graph`` (``pico_fsm.behaviour.mapgraph``) when it has an exit edge, else the
+tree path of ``final_map``; ``pico_fsm.behaviour.map_summary`` reads them from a run summary.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
+from pico_fsm.behaviour.mapgraph import MapGraph, Way
+from pico_fsm.behaviour.mapping import (
+    CAME_FROM,
+    CURRENT,
+    DEAD_END,
+    OPEN,
+    RETURNING,
+    SLOTS,
+    WALL,
+    absolute,
+    check_code,
+    heading_index,
+)
+
+log = logging.getLogger(__name__)
+
+__all__ = ["ReplayError", "ReplayPlan", "ReplayStep"]
+
+
+class ReplayError(Exception):
+    """The crossings met while replaying do not match the stored solution."""
+
+
+@dataclass(frozen=True)
+class ReplayStep:
+    direction: str  # the direction the solution took, in the frame of the robot arriving
+    openings: frozenset[str]  # the openings the node had (besides the one arrived from)
+
+
+def _taken_slot(code: Sequence[int]) -> int:
+    """The slot of the branch a final-map node's solution leaves by (in the node's frame)."""
+    if code[0] == CURRENT:
+        return 0  # rewritten after the turn: the branch taken is 'current'
+    return next(s for s in (1, 2, 3) if code[s] == OPEN)
+
+
+def _replay_step(i: int, code: Sequence[int]) -> ReplayStep | None:
+    if len(code) != 4 or any(not isinstance(v, int) or not 0 <= v <= 4 for v in code):
+        raise ValueError(f"final_map node {i}: expected 4 codes 0..4, got {code!r}")
+    if code[0] not in (CURRENT, RETURNING):
+        raise ValueError(f"final_map node {i}: current must be 3 or 4, got {list(code)}")
+    if code[1] == WALL and code[3] == WALL and code[2] != WALL:
+        return None  # the start corridor: not a crossing PICO will stop at
+    came = [s for s in (1, 2, 3) if code[s] == CAME_FROM]
+    if i == 0 and not came and OPEN not in code[1:]:
+        # The start node with neither a way it came by nor an open one (rewritten while loops
+        # were closed round it): PICO starts there, never arrives at it: nothing to replay.
+        return None
+    if len(came) != 1:
+        raise ValueError(f"final_map node {i}: {list(code)} has no single came-from (2) branch")
+    if code[0] != CURRENT and [code[s] for s in (1, 2, 3)].count(OPEN) != 1:
+        raise ValueError(f"final_map node {i}: {list(code)} has no single solution branch")
+    target = _taken_slot(code)
+    c = came[0]
+    openings = frozenset(SLOTS[(s - c) % 4] for s in range(4) if code[s] != WALL and s != c)
+    return ReplayStep(SLOTS[(target - c) % 4], openings)
+
+
+class ReplayPlan:
+    """Drive a stored solution: at each successive real crossing, the direction it took.
+
+    ``choose(openings)`` at each crossing gives the next direction. A ReplayPlan follows
+    :class:`~pico_fsm.behaviour.mapping.CrossingMap` as the exploring Mapper does, so the
+    runtime can swap one for the other: then ``choose`` is the same until the next ``arrive``;
+    the room calls are no-ops (rooms are crossed as Drive Safe crosses them).
+
+    With ``poses`` (``Mapper.poses()``, the summary's ``final_map_poses``) and the position and
+    heading passed to ``arrive``, a crossing is matched to the node stored within
+    ``loop_tolerance_m`` of it, and PICO leaves it by the same absolute direction the solution
+    took; a crossing with no node there is one exploring drove through uncounted (it went on
+    ahead). Exploring and replaying then need not see exactly the same crossings — a crossing
+    missed once, or a detour exploring made, does not throw the sequence out.
+
+    With ``graph`` (``Mapper.graph``, or the summary's ``mapped_graph`` dict) that has an exit
+    edge, the positioned steps are those of the shortest way over the graph instead of the
+    tree path in ``final_map``: each crossing on it is left by the heading the way leaves it by.
+    """
+
+    def __init__(
+        self,
+        final_map: Iterable[Sequence[int]],
+        poses: Sequence[Sequence[float] | None] | None = None,
+        loop_tolerance_m: float = 0.5,
+        graph: MapGraph | Mapping[str, object] | None = None,
+    ) -> None:
+        codes = [list(code) for code in final_map]
+        self.final_map = codes
+        self.loop_tolerance_m = float(loop_tolerance_m)
+        self.return_tolerance_m = 0.5  # CrossingMap's; a replay never returns
+        if not (graph is None or isinstance(graph, Mapping | MapGraph)):
+            raise ValueError(f"mapped_graph: expected a dict, got {type(graph).__name__}")
+        self.graph = MapGraph.from_dict(graph) if isinstance(graph, Mapping) else graph
+        self.way = self.graph.shortest_way() if self.graph is not None else None
+        self.start_direction = "ahead"
+        if self.graph is not None and self.way is not None:  # the tree path is not needed
+            self._by_position: list[_PositionedStep] | None = _way_steps(self.graph, self.way)
+            self.steps: list[ReplayStep] = [p.step for p in self._by_position]
+        else:
+            if self.graph is not None:
+                log.debug("replay: the mapped graph has no way to an exit; the tree path instead")
+            steps = [_replay_step(i, code) for i, code in enumerate(codes)]
+            self.steps = [s for s in steps if s is not None]
+            self._by_position = (
+                _positioned_steps(codes, steps, poses) if poses is not None else None
+            )
+            # A start corridor whose ahead was a dead end was left through its back.
+            if codes and steps[0] is None and codes[0][2] == DEAD_END:
+                self.start_direction = "back"
+        self.loops: list[LoopClosure] = []  # a replay explores nothing
+        self.reset()
+
+    def reset(self, start_xy: XY | None = None, start_yaw_rad: float | None = None) -> None:
+        self._next = 0
+        self._arrived: frozenset[str] | None = None  # openings of the crossing arrived at
+        self._arrived_at: tuple[XY, int] | None = None  # where, and heading (quarter turns)
+        self._used: set[int] = set()  # positioned steps already driven
+        self._current: ReplayStep | None = None
+
+    @property
+    def nodes(self) -> list[list[int]]:
+        return [list(code) for code in self.final_map]
+
+    @property
+    def returning(self) -> bool:
+        return False
+
+    @property
+    def returning_to_room(self) -> bool:
+        return False
+
+    @property
+    def done(self) -> bool:
+        return self._next >= len(self.steps)
+
+    @property
+    def remaining(self) -> int:
+        return len(self.steps) - self._next
+
+    def arrive(
+        self,
+        code: tuple[int, int, int, int] | list[int],
+        position_xy: XY | None = None,
+        heading_rad: float | None = None,
+    ) -> None:
+        arrival = check_code(code)
+        self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
+        self._arrived_at = None
+        if position_xy is not None and heading_rad is not None:
+            xy = (float(position_xy[0]), float(position_xy[1]))
+            self._arrived_at = (xy, heading_index(heading_rad))
+        self._current = None
+
+    def choose(
+        self,
+        strategy: str | None = None,
+        openings: Iterable[str] | None = None,
+        prefer: Sequence[str] = (),
+    ) -> str:
+        """The next direction; ``openings`` (if given) must contain it, else ReplayError.
+
+        Same call as :meth:`Mapper.choose` (strategy and prefer are ignored: the plan decides)."""
+        if self._current is not None:
+            return self._current.direction
+        seen = set(openings) if openings is not None else self._arrived
+        if self._by_position is not None and self._arrived_at is not None:
+            return self._choose_by_position(seen)
+        if self.done:
+            raise ReplayError(f"replay: more crossings than the {len(self.steps)} stored")
+        step = self.steps[self._next]
+        if seen is not None and step.direction not in seen:
+            raise ReplayError(
+                f"replay: crossing {self._next + 1} should open {step.direction},"
+                f" but the openings are {sorted(seen)}"
+            )
+        self._next += 1
+        if self._arrived is not None:
+            self._current = step
+        return step.direction
+
+    def _choose_by_position(self, seen: set[str] | frozenset[str] | None) -> str:
+        assert self._by_position is not None and self._arrived_at is not None
+        xy, heading = self._arrived_at
+        unused = [None if i in self._used else p.xy for i, p in enumerate(self._by_position)]
+        found = find_revisit(xy, unused, self.loop_tolerance_m)  # as exploring recognises nodes
+        if found is None:
+            return self._take(ReplayStep(_way_on(xy, seen), frozenset()))
+        i = found.node_index
+        self._used.add(i)
+        self._next = len(self._used)
+        direction = SLOTS[(self._by_position[i].taken - heading - 2) % 4]
+        if seen is not None and direction not in seen:
+            raise ReplayError(
+                f"replay: the crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m should open {direction},"
+                f" but the openings are {sorted(seen)}"
+            )
+        return self._take(ReplayStep(direction, self._by_position[i].step.openings))
+
+    def _take(self, step: ReplayStep) -> str:
+        if self._arrived is not None:
+            self._current = step
+        return step.direction
+
+    def turned(self, direction: str) -> None:
+        if self._current is not None and direction != self._current.direction:
+            log.warning("replay: turned %s, the plan says %s", direction, self._current.direction)
+        self._current = None
+        self._arrived = None
+
+    def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
+        # The solution has no dead end, but following a room's wall goes into every mouth (the
+        # replay drives rooms as exploring did): turn back and follow on.
+        log.debug("replay: a dead end at %s (a room's mouth followed into); back", position_xy)
+        self._current = None
+
+    def enter_room(self, entry_xy: XY) -> None:
+        """A replay maps no rooms."""
+
+    def leave_room(self, mouth_xy: XY) -> None:
+        """A replay maps no rooms."""
+
+    def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
+        return False  # a replay knows no dead mouths: its way has none
+
+    def poses(self) -> list[list[float] | None]:
+        return []  # the summary's final_map_poses are exploring's
+
+
+def _way_on(xy: XY, seen: set[str] | frozenset[str] | None) -> str:
+    """At a crossing the stored solution does not list: straight on, as exploring went when it
+    drove through uncounted, or round a bend, where there is no other way on."""
+    ways_on = sorted(set(seen) - {"back"}) if seen is not None else ["ahead"]
+    if "ahead" in ways_on:
+        log.debug("replay: crossing at %s not in the solution; straight on", xy)
+        return "ahead"
+    if len(ways_on) == 1:
+        log.debug("replay: bend at %s not in the solution; %s", xy, ways_on[0])
+        return ways_on[0]
+    raise ReplayError(
+        f"replay: a crossing at ({xy[0]:.2f}, {xy[1]:.2f}) m is not in the stored solution and"
+        f" has no single way on (openings {sorted(seen or ())})"
+    )
+
+
+@dataclass(frozen=True)
+class _PositionedStep:
+    xy: XY
+    taken: int  # the absolute direction (quarter turns) the solution left by
+    step: ReplayStep
+
+
+def _positioned_steps(
+    codes: list[list[int]],
+    steps: list[ReplayStep | None],
+    poses: Sequence[Sequence[float] | None],
+) -> list[_PositionedStep]:
+    if len(poses) != len(codes):
+        raise ValueError(f"final_map_poses has {len(poses)} entries for {len(codes)} nodes")
+    out = []
+    for i, (code, step, pose) in enumerate(zip(codes, steps, poses, strict=True)):
+        if step is None or pose is None:
+            continue
+        if len(pose) != 3:
+            raise ValueError(f"final_map_poses entry {i}: expected [x, y, frame], got {pose!r}")
+        x, y, frame = pose
+        taken = absolute(int(frame), _taken_slot(code))
+        out.append(_PositionedStep((float(x), float(y)), taken, step))
+    return out
+
+
+def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
+    """The positioned steps of a way over the mapped graph: every placed node after the start."""
+    out = []
+    for hop in way.hops:
+        node = graph.nodes[hop.node]
+        if hop.enters is None or node.xy is None:
+            continue  # the start: PICO drives off it, never arrives at it
+        came = (hop.enters + 2) % 4
+        direction = SLOTS[(hop.leaves - came) % 4]
+        openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
+        out.append(_PositionedStep(node.xy, hop.leaves, ReplayStep(direction, openings)))
+    return out
