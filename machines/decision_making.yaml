@@ -168,6 +168,11 @@ transitions:
     dest: DriveSafe_CrossRoom
     conditions: [{name: came_from, params: {state: DriveSafe_CrossRoom}}]
     unless: [view_unusable]
+  - name: SeeingMouth
+    source: Blind
+    dest: DriveSafe_ToMouth
+    conditions: [{name: came_from, params: {state: DriveSafe_ToMouth}}]
+    unless: [view_unusable]
   - name: SeeingOut
     source: Blind
     dest: Exit

@@ -30,6 +30,7 @@ defaults:
   # Where the corridor ended: the crossing's depth ahead (±ahead_half_deg), taken within
   # depth_min..depth_max corridor widths; default_width_m until a width is known.
   mark_entry: {ahead_half_deg: 5.0, depth_min: 0.5, depth_max: 1.3}
+  trace_room: {sample_m: 0.25}
   away_from_crossing: {default_width_m: 1.0}
   crossing_unresolved: {default_width_m: 1.0}
   past_corridor_end: {default_width_m: 1.0}
@@ -133,6 +134,7 @@ states:
     during:  # the wall followed so far: all round it with no mouth is a pillar or an island
       - name: track_room
         params: {sample_m: 0.25, lap_tolerance_m: 0.3, min_lap_m: 3.0}
+      - trace_room  # and for the map: the room passage a replay drives again
 
   - name: RoomTurn
     description: Round a free-standing wall — turn away from it on the spot ...
@@ -145,12 +147,34 @@ states:
     on_enter:
       - {name: set_turn, params: {direction: left}}  # away from Room's side (right)
       - start_turn
+    during: [trace_room]
 
   - name: CrossRoom
     description: ... and cross the room straight on to the next wall, then follow that one.
     drive: 1
     controller: straight_ahead
     params: {speed_mps: 0.2, axis_gain: 2.0, max_angular_rps: 0.8}
+    during: [trace_room]
+
+  - name: ToMouth
+    description: >-
+      Replaying: across the room to the mouth the way leaves it by, along what exploring drove
+      there (the mapped graph's room passage) with its corners cut where the laser shows free.
+    drive: 1
+    controller: drive_to_mouth
+    params:
+      speed_mps: 0.25
+      approach_m: 0.6            # the track ends this far in front of the mouth, on its centre line
+      clearance_m: 0.35          # laser to anything beside the straight line to a track point
+      look_m: 6.0                # track points farther than this are not aimed at
+      reach_m: 0.4               # a track point this near is passed
+      beta: 2.0                  # 1/m: the seed's exponential decay onto the mouth's line
+      max_heading_deg: 60.0
+      gain: 2.0                  # 1/s
+      max_angular_rps: 0.8
+      turn_above_deg: 40.0       # heading error beyond this: turn on the spot first
+      turn_rps: 0.6
+      slow_down: 0.6
 
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
@@ -165,7 +189,7 @@ states:
 
 transitions:
   - name: ToSafety
-    source: [Normal, EnterCrossing, ExitCrossing, Room, CrossRoom]
+    source: [Normal, EnterCrossing, ExitCrossing, Room, CrossRoom, ToMouth]
     dest: Safety
     conditions:
       - name: wall_too_close
@@ -257,6 +281,34 @@ transitions:
     dest: Room
     conditions: [returning_to_room]
     before: [forget_room_track]
+
+  # Replaying, the plan knows the mouth to leave this room by: straight there.
+  - name: Shortcut
+    source: Room
+    dest: ToMouth
+    conditions: [room_shortcut]
+  # In the mouth's corridor (where exploring had a wall pair), or past the mouth anyway.
+  - name: MouthCorridor
+    source: ToMouth
+    dest: Normal
+    conditions:
+      - {name: at_mouth, params: {past_m: -0.3}}
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
+    before: [leave_room, measure_width, forget_crossing_depth]
+  - name: MouthPassed
+    source: ToMouth
+    dest: Normal
+    conditions:
+      - {name: past_mouth, params: {past_m: 0.3}}
+    before: [leave_room, forget_crossing_depth]
+  # Not there in good time (a pillar in the way, odometry drifted): along the wall after all.
+  - name: ShortcutFailed
+    source: ToMouth
+    dest: Room
+    conditions:
+      - {name: crossing_overdue, params: {seconds: 60.0}}
+    before: [leave_room, forget_room_track]
 
   - name: Circling
     source: Room

@@ -419,7 +419,8 @@ def run_episode(
     from pico_fsm.behaviour.map_summary import map_summary
 
     mapper = getattr(getattr(behaviour, "pico", None), "mapper", None)
-    out_at = (world.odometry.x, world.odometry.y) if ep.solved else None
+    odometry = world.odometry
+    out_at = (odometry.x, odometry.y, odometry.yaw) if ep.solved else None
     ep.final_map, ep.final_map_poses, ep.mapped_graph = map_summary(mapper, out_at)
     ep.states_visited = list(behaviour.states_visited)
     ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)

@@ -197,15 +197,40 @@ def test_no_shortest_way_crosses_a_room() -> None:
 
 
 def test_the_mapper_tells_the_graph_when_pico_crosses_a_room() -> None:
+    # East from A into a room at (1, 2), along its wall (1.5, 2.5) (2.5, 2.5), out of its far
+    # mouth at (3, 2) east to C, and out: the room is two mouth nodes and the passage between.
     mapper = Mapper("right_first")
     mapper.reset(start_xy=(0.0, 0.0), start_yaw_rad=math.pi / 2)
     mapper.arrive([3, 1, 1, 0], (0.0, 2.0), math.pi / 2)  # A
     mapper.turned(mapper.choose())  # right: east, into a room
-    mapper.enter_room((1.0, 2.0))
-    mapper.leave_room((3.0, 2.0))
+    mapper.enter_room((1.0, 2.0), heading_rad=0.0)
+    for xy in [(1.5, 2.5), (2.0, 2.55), (2.5, 2.5)]:
+        mapper.trace(xy)
+    mapper.leave_room((3.0, 2.0), heading_rad=0.0)
     mapper.arrive([3, 0, 1, 1], (4.0, 2.0), 0.0)  # beyond the room's far mouth
-    (across,) = [e for e in mapper.graph.edges if e.a != 0]
-    assert across.via_room and across.leaves == E and across.enters == E
+    mapper.turned(mapper.choose())
+    g = mapper.graph
+    g.exit_at((4.0, 3.0), N)
+    mouths = [(n.xy, n.out) for n in g.nodes if n.room is not None]
+    assert mouths == [((1.0, 2.0), W), ((3.0, 2.0), E)]
+    (passage,) = g.passages.values()
+    assert passage.track == ((1.0, 2.0), (1.5, 2.5), (2.0, 2.55), (2.5, 2.5), (3.0, 2.0))
+    way = g.shortest_way()
+    assert way is not None and [c.out for c in way.crossings] == [E]
+    assert not any(e.via_room for e in g.edges)
+    restored = MapGraph.from_dict(g.to_dict())
+    again = restored.shortest_way()
+    assert again is not None and again.hops == way.hops
+    assert restored.passages.keys() == g.passages.keys()
+    plan = ReplayPlan([], graph=g.to_dict())
+    (room,) = plan.rooms
+    assert room.entry_xy == (1.0, 2.0) and room.xy == (3.0, 2.0) and room.entry_heading == E
+    assert plan.room_target is None
+    plan.enter_room((1.3, 2.1))  # the replay comes in by that mouth: the plan crosses the room
+    assert plan.room_target is not None and plan.room_target.out == E
+    plan.leave_room((3.0, 2.0))
+    plan.enter_room((1.0, 2.0))  # a room crossed once: the wall again (no shortcut)
+    assert plan.room_target is None
 
 
 @pytest.mark.parametrize(

@@ -275,7 +275,8 @@ def enter_room(pico: Pico) -> None:
     mapper = pico.mapper
     if mapper is not None:
         entry = pico.memory.entry_xy
-        mapper.enter_room(entry if entry is not None else _odometry(pico)[0])
+        xy, yaw = _odometry(pico)
+        mapper.enter_room(entry if entry is not None else xy, heading_rad=yaw)
 
 
 @library.action("leave_room")
@@ -283,7 +284,8 @@ def leave_room(pico: Pico) -> None:
     """Out of the room into a corridor (a wall pair again): tell the Mapper which mouth."""
     mapper = pico.mapper
     if mapper is not None:
-        mapper.leave_room(_odometry(pico)[0])
+        xy, yaw = _odometry(pico)
+        mapper.leave_room(xy, heading_rad=yaw)
 
 
 @library.action("count")

@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from pico_fsm.behaviour.mapping import CrossingMap
+from pico_fsm.behaviour.mapping import CrossingMap, heading_index
 from pico_fsm.behaviour.replay import ReplayPlan
 from pico_fsm.errors import InputError, Location
 
@@ -20,10 +20,12 @@ __all__ = ["MapSummary", "map_summary", "replay_from_summary"]
 MapSummary = tuple[list[list[int]], list[list[float] | None], dict[str, Any] | None]
 
 
-def map_summary(mapper: CrossingMap | None, out_at: tuple[float, float] | None) -> MapSummary:
+def map_summary(
+    mapper: CrossingMap | None, out_at: tuple[float, float, float] | None
+) -> MapSummary:
     """The summary's ``final_map``, ``final_map_poses`` and ``mapped_graph`` of ``mapper``
-    (none: empty). ``out_at`` (odometry x, y where PICO got out; None when it did not) ends the
-    graph's exit edge; a replay's graph is the one it drove over."""
+    (none: empty). ``out_at`` (odometry x, y, yaw where PICO got out; None when it did not)
+    ends the graph's exit edge; a replay's graph is the one it drove over."""
     if mapper is None:
         return [], [], None
     final_map = [list(map(int, n)) for n in mapper.nodes]
@@ -34,7 +36,7 @@ def map_summary(mapper: CrossingMap | None, out_at: tuple[float, float] | None) 
     if graph is None:
         return final_map, poses, None
     if out_at is not None and graph.exit is None:
-        graph.exit_at(out_at)
+        graph.exit_at(out_at[:2], heading_index(out_at[2]))
     return final_map, poses, graph.to_dict()
 
 

@@ -19,10 +19,20 @@ way, it is left heading ``(enters + 2) % 4`` and arrived at heading ``(leaves + 
     g.exit_at((2.0, 4.0))                   # PICO got out: the exit edge, 2.0 m
     way = g.shortest_way()                  # hops (node, heading left by): (0, 1) (1, 0) (2, 1)
 
-A passage on which PICO crossed a room (following its wall, ``pico_fsm.behaviour.rooms``) is
-recorded with ``via_room`` and is on no shortest way: where the wall leads a replay out of the
-room depends on where it came in. The first passage off a start in a room is the exception:
-a replay starts there as exploring did.
+Rooms (open areas PICO crosses by following a wall, ``pico_fsm.behaviour.rooms``): each mouth
+PICO entered or left a room by is a node of that room (its odometry position at the corridor's
+end, and ``out``, the heading a corridor leaves the room by there), as is the spawn of a start
+in a room. What PICO drove between entering and leaving (``trace``: a point every so often) is a
+room passage between the two nodes, with that track: free space a replay can drive again,
+cutting its corners where the laser shows them free (:attr:`Way.crossings`), instead of
+following the wall.
+
+    g.enter_room((2.0, 2.0), 0)             # the corridor east ends in a room: mouth node 3
+    g.trace((2.5, 2.2)); g.trace((3.0, 2.6))  # along its wall
+    g.leave_room((3.5, 3.0), 1)             # ... left by a mouth north: node 4, passage 3 - 4
+
+A passage on which PICO was back in a room before it reached a crossing (returning from a
+mouth's dead ends) is recorded with ``via_room`` and is on no shortest way.
 
 Lengths come from the node positions (the Mapper's events carry no odometry distance): straight
 passages (left and entered by the same heading) are the distance between the ends, bent ones
@@ -41,7 +51,17 @@ from typing import Any
 
 from pico_fsm.behaviour.loops import XY
 
-__all__ = ["Edge", "Exit", "GraphNode", "Hop", "MapGraph", "Way"]
+__all__ = [
+    "ACROSS",
+    "Crossing",
+    "Edge",
+    "Exit",
+    "GraphNode",
+    "Hop",
+    "MapGraph",
+    "RoomPassage",
+    "Way",
+]
 
 START = 0  # the start node's index
 
@@ -51,6 +71,8 @@ class GraphNode:
     xy: XY | None  # odometry position at the first visit, m (None: the start, unplaced)
     open: set[int] = field(default_factory=set)  # absolute directions seen open
     start: bool = False
+    room: int | None = None  # the room this node is a mouth (or the spawn) of
+    out: int | None = None  # a mouth: the heading its corridor leaves the room by
 
 
 @dataclass(frozen=True)
@@ -85,11 +107,51 @@ class Hop:
 
 
 @dataclass(frozen=True)
+class RoomPassage:
+    """What PICO drove inside a room from node ``a`` (a mouth, or the spawn) to node ``b``."""
+
+    a: int
+    b: int
+    track: tuple[XY, ...]  # odometry points from a's position to b's, m
+    length_m: float
+
+    def from_(self, node: int) -> tuple[XY, ...]:
+        """The track driven from ``node`` (one of its ends)."""
+        return self.track if node == self.a else tuple(reversed(self.track))
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A room crossed on a way: through ``nodes`` (the mouth entered by, or the spawn, to the
+    mouth left by, heading ``out`` into its corridor), along the room passages between them."""
+
+    nodes: tuple[int, ...]
+    out: int
+
+
+ACROSS = -1  # a Hop's heading across a room (left by / arrived with): no corridor
+
+
+@dataclass(frozen=True)
 class Way:
-    """The shortest way out: its nodes from the start to the exit node, and its length."""
+    """The shortest way out: its nodes from the start to the exit node, and its length. A hop
+    left (or arrived at) ``ACROSS`` crosses a room; ``crossings`` lists those."""
 
     hops: tuple[Hop, ...]
     length_m: float
+
+    @property
+    def crossings(self) -> tuple[Crossing, ...]:
+        """The rooms crossed, in order (hops straight on across one room are one crossing)."""
+        out: list[Crossing] = []
+        through: list[int] = []
+        for hop in self.hops:
+            if hop.leaves == ACROSS:
+                through.append(hop.node)
+            elif through:
+                out.append(Crossing((*through, hop.node), hop.leaves))
+                through = []
+        return tuple(out)
 
 
 @dataclass
@@ -132,6 +194,12 @@ class MapGraph:
         self._known: dict[XY, int] = {}  # position a node was reported at -> node
         self._at: int | None = START
         self._departure: _Departure | None = _Departure(START, self.start_leaves, off_spawn=True)
+        self._in_room: int | None = None  # the room PICO is in (its id), between enter and leave
+        self._rooms = 0  # room ids given out
+        self._last_room: int | None = None  # the room last left
+        self.passages: dict[frozenset[int], RoomPassage] = {}
+        self._track: list[XY] | None = None  # driven in the room since ...
+        self._track_from: int | None = None  # ... this node
 
     @property
     def edges(self) -> list[Edge]:
@@ -180,14 +248,91 @@ class MapGraph:
             self._departure.turned_back = True
 
     def through_room(self) -> None:
-        """PICO is in a room on the passage being driven (it follows the room's wall there): the
-        passage is recorded, but no shortest way takes it — except the first, off the start
-        (a start in a room), which a replay drives as exploring did."""
+        """PICO was in a room on the passage being driven without entering it by a mouth (back
+        into it from a dead end, crossings on the way): the passage is recorded, but no shortest
+        way takes it."""
         if self._departure is not None and not self._departure.off_spawn:
             self._departure.via_room = True
 
-    def exit_at(self, xy: XY) -> None:
-        """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge."""
+    def enter_room(
+        self,
+        at: XY,
+        heading: int,
+        tolerance_m: float = 0.5,
+        start: bool = False,
+        again: bool = False,
+    ) -> int:
+        """The corridor being driven (heading ``heading``) ends in a room at ``at``: the mouth's
+        node (a known mouth within ``tolerance_m`` whose corridor leaves by the opposite
+        heading, else a new one of a new room). ``start``: PICO spawned in this room, the spawn
+        is its node. ``again``: back into the room last left (the Mapper knows it: returning
+        from its mouth's dead ends, or a mouth that was no corridor): a mouth of that room, if
+        one lies there. Already in a room: nothing. Returns the node (-1: none)."""
+        if self._in_room is not None:
+            return -1
+        xy = (float(at[0]), float(at[1]))
+        dep, self._departure, self._at = self._departure, None, None
+        if start:
+            node = START
+            self.nodes[START].room = self._new_room()
+            if self.nodes[START].xy is None:
+                self.nodes[START].xy = xy
+        elif again and self._last_room is not None:
+            found = self._mouth_at(xy, _opposite(heading), self._last_room, tolerance_m)
+            self._in_room = self._last_room
+            if found is not None and dep is not None:
+                self._add_passage(dep, found, heading)
+            self._track, self._track_from = [xy], found
+            return -1 if found is None else found
+        else:
+            found = self._mouth_at(xy, _opposite(heading), None, tolerance_m)
+            node = (
+                self._add_mouth(xy, _opposite(heading), self._new_room())
+                if found is None
+                else found
+            )
+            if dep is not None:
+                self._add_passage(dep, node, heading)
+        self._in_room = self.nodes[node].room
+        self._track, self._track_from = [xy], node
+        return node
+
+    def trace(self, at: XY, sample_m: float = 0.25) -> None:
+        """PICO is at ``at`` in the room it is in: a point of the room passage's track when
+        ``sample_m`` or more from the last."""
+        if self._in_room is None or self._track is None:
+            return
+        xy = (float(at[0]), float(at[1]))
+        if math.dist(self._track[-1], xy) >= sample_m:
+            self._track.append(xy)
+
+    def leave_room(self, at: XY, heading: int, tolerance_m: float = 0.5) -> int:
+        """Out of the room PICO is in into a corridor at ``at``, heading ``heading``: the
+        mouth's node (known within ``tolerance_m``, else new); the passage driven on starts
+        there. Not in a room: nothing. Returns the node."""
+        room = self._in_room
+        if room is None:
+            return -1
+        xy = (float(at[0]), float(at[1]))
+        node = self._mouth_at(xy, heading % 4, room, tolerance_m)
+        if node is None:
+            node = self._add_mouth(xy, heading % 4, room)
+        self._end_passage(node, xy)
+        self._in_room, self._last_room, self._at = None, room, None
+        self._departure = _Departure(node, heading % 4)
+        return node
+
+    def exit_at(self, xy: XY, heading: int | None = None) -> None:
+        """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge. Out of a
+        room through a gap (``heading``: the way it went out): the exit is a mouth of the room
+        there, with no corridor beyond."""
+        if self._in_room is not None and heading is not None:
+            end = (float(xy[0]), float(xy[1]))
+            node = self._add_mouth(end, heading % 4, self._in_room)
+            self._end_passage(node, end)
+            self._in_room = None
+            self.exit = Exit(node, heading % 4, 0.0, self.nodes[node].xy or (0.0, 0.0))
+            return
         dep = self._departure
         if dep is None or dep.turned_back:
             return
@@ -215,7 +360,9 @@ class MapGraph:
             if node == self.exit.node:
                 break
             for leaves, other, enters, length, via_room in links.get(node, ()):
-                if via_room or (node == START and leaves != self.start_leaves):
+                if via_room:
+                    continue
+                if node == START and leaves not in (self.start_leaves, ACROSS):
                     continue  # a replay starts driving the way exploring did
                 if dist + length < best.get(other, math.inf):
                     best[other] = dist + length
@@ -241,6 +388,8 @@ class MapGraph:
                     "xy": None if n.xy is None else [round(n.xy[0], 3), round(n.xy[1], 3)],
                     "open": sorted(n.open),
                     **({"start": True} if n.start else {}),
+                    **({"room": n.room} if n.room is not None else {}),
+                    **({"out": n.out} if n.out is not None else {}),
                 }
                 for n in self.nodes
             ],
@@ -255,6 +404,21 @@ class MapGraph:
                 }
                 for e in self._edges.values()
             ],
+            **(
+                {
+                    "room_passages": [
+                        {
+                            "from": r.a,
+                            "to": r.b,
+                            "length_m": round(r.length_m, 3),
+                            "track": [[round(x, 3), round(y, 3)] for x, y in r.track],
+                        }
+                        for r in self.passages.values()
+                    ]
+                }
+                if self.passages
+                else {}
+            ),
             "start_leaves": self.start_leaves,
             "exit": None
             if self.exit is None
@@ -271,7 +435,13 @@ class MapGraph:
         """A graph from :meth:`to_dict`'s dict; ValueError when it is not one."""
         try:
             nodes = [
-                GraphNode(_xy(n["xy"]), {_heading(d) for d in n["open"]}, bool(n.get("start")))
+                GraphNode(
+                    _xy(n["xy"]),
+                    {_heading(d) for d in n["open"]},
+                    bool(n.get("start")),
+                    _room(n.get("room")),
+                    None if n.get("out") is None else _heading(n["out"]),
+                )
                 for n in data["nodes"]
             ]
             if not nodes or not nodes[START].start:
@@ -283,6 +453,10 @@ class MapGraph:
                 leaves, enters = _heading(e["leaves"]), _heading(e["enters"])
                 edge = Edge(a, leaves, b, enters, _length(e), bool(e.get("via_room")))
                 g._edges[_key(edge.a, edge.leaves, edge.b, edge.enters)] = edge
+            for r in data.get("room_passages", ()):
+                a, b = _index(r["from"], len(nodes)), _index(r["to"], len(nodes))
+                track = tuple(_point(xy) for xy in r["track"])
+                g.passages[frozenset({a, b})] = RoomPassage(a, b, track, _length(r))
             ex = data.get("exit")
             if ex is not None:
                 node, leaves = _index(ex["from"], len(nodes)), _heading(ex["leaves"])
@@ -306,6 +480,7 @@ class MapGraph:
             (math.dist(xy, n.xy), i)
             for i, n in enumerate(self.nodes)
             if n.xy is not None
+            and n.out is None  # a room's mouth is no crossing
             and _opposite(heading) in n.open
             and len(seen ^ n.open) <= 1
             and math.dist(xy, n.xy) <= tolerance_m
@@ -350,12 +525,62 @@ class MapGraph:
             links.setdefault(e.b, []).append(
                 (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m, e.via_room)
             )
+        for r in self.passages.values():  # across a room, along what exploring drove
+            links.setdefault(r.a, []).append((ACROSS, r.b, ACROSS, r.length_m, False))
+            links.setdefault(r.b, []).append((ACROSS, r.a, ACROSS, r.length_m, False))
         return links
+
+    def _end_passage(self, node: int, xy: XY) -> None:
+        # Out of the room at ``node``: what was driven since entering is a passage (the shorter
+        # of two between the same nodes).
+        start, track = self._track_from, self._track
+        self._track, self._track_from = None, None
+        if start is None or track is None or start == node:
+            return
+        points = (*track, xy)
+        length = sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
+        key = frozenset({start, node})
+        known = self.passages.get(key)
+        if known is None or length < known.length_m:
+            self.passages[key] = RoomPassage(start, node, points, length)
+
+    def _new_room(self) -> int:
+        self._rooms += 1
+        return self._rooms - 1
+
+    def _add_mouth(self, xy: XY, out: int, room: int) -> int:
+        self.nodes.append(GraphNode(xy, {out}, room=room, out=out))
+        return len(self.nodes) - 1
+
+    def _mouth_at(self, xy: XY, out: int, room: int | None, tolerance_m: float) -> int | None:
+        # The known mouth (of ``room``, or of any room) within tolerance, its corridor the same.
+        near = [
+            (math.dist(xy, n.xy), i)
+            for i, n in enumerate(self.nodes)
+            if n.xy is not None
+            and n.out == out
+            and (room is None or n.room == room)
+            and math.dist(xy, n.xy) <= tolerance_m
+        ]
+        return min(near)[1] if near else None
 
 
 def _key(a: int, leaves: int, b: int, enters: int) -> frozenset[tuple[int, int]]:
     # A passage is the same driven either way: (node, branch) at both ends.
     return frozenset({(a, leaves), (b, _opposite(enters))})
+
+
+def _room(value: Any) -> int | None:
+    if value is None:
+        return None
+    if not isinstance(value, int) or value < 0:
+        raise ValueError(f"mapped_graph: a room is a number >= 0, got {value!r}")
+    return value
+
+
+def _point(value: Any) -> XY:
+    x, y = value
+    return (float(x), float(y))
 
 
 def _xy(value: Any) -> XY | None:

@@ -332,10 +332,31 @@ class Mapper(RoomMapping):
             return
         self.graph.arrive(node.position, self._heading, code, node.start, self.loop_tolerance_m)
 
-    def enter_room(self, entry_xy: XY) -> None:
-        """In a room (see :meth:`RoomMapping.enter_room`); the passage driven crosses it."""
+    def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
+        """In a room (see :meth:`RoomMapping.enter_room`), heading ``heading_rad`` (odometry
+        yaw; without it the last known heading): the graph gets the room's mouth."""
+        top = self._nodes[-1] if self._nodes else None
+        start = top is not None and len(self._nodes) == 1 and top.start and self._awaiting
+        again = top is not None and top.room
         super().enter_room(entry_xy)
-        self.graph.through_room()
+        heading = self._heading if heading_rad is None else heading_index(heading_rad)
+        self.graph.enter_room(entry_xy, heading, self.loop_tolerance_m, start, again)
+
+    def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
+        """Out of the room (see :meth:`RoomMapping.leave_room`) heading ``heading_rad``: the
+        graph's passage on starts at the mouth."""
+        super().leave_room(mouth_xy)
+        heading = self._heading if heading_rad is None else heading_index(heading_rad)
+        self.graph.leave_room(mouth_xy, heading, self.loop_tolerance_m)
+
+    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+        """PICO is at ``xy`` in a room: the graph's room passage gets the point."""
+        self.graph.trace(xy, sample_m)
+
+    @property
+    def room_target(self) -> None:
+        """Exploring crosses rooms along their walls: no mouth to make for."""
+        return None
 
     # -- internals -------------------------------------------------------------------------
 

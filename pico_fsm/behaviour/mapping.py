@@ -22,6 +22,7 @@ from pico_fsm.behaviour.loops import XY, LoopClosure
 
 if TYPE_CHECKING:
     from pico_fsm.behaviour.mapgraph import MapGraph
+    from pico_fsm.behaviour.replay import RoomTarget
 
 __all__ = ["SLOT", "SLOTS", "CrossingMap", "absolute", "check_code", "heading_index"]
 
@@ -100,14 +101,23 @@ class CrossingMap(Protocol):
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
         """The corridor being driven ended: PICO turns back."""
 
-    def enter_room(self, entry_xy: XY) -> None:
-        """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended)."""
+    @property
+    def room_target(self) -> RoomTarget | None:
+        """In a room: the mouth to make for straight across it (a replay); None: follow the
+        wall (exploring)."""
 
-    def leave_room(self, mouth_xy: XY) -> None:
-        """Out of a room into the corridor at ``mouth_xy``."""
+    def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
+        """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended),
+        heading ``heading_rad``."""
+
+    def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
+        """Out of a room into the corridor at ``mouth_xy``, heading ``heading_rad``."""
 
     def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
         """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only."""
+
+    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+        """PICO is at ``xy`` in a room (every tick there): what exploring drove across it."""
 
     def poses(self) -> list[list[float] | None]:
         """Per node ``[x, y, frame]`` (the summary's ``final_map_poses``); none for a replay."""

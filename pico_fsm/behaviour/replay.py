@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
-from pico_fsm.behaviour.mapgraph import MapGraph, Way
+from pico_fsm.behaviour.mapgraph import ACROSS, MapGraph, Way
 from pico_fsm.behaviour.mapping import (
     CAME_FROM,
     CURRENT,
@@ -30,7 +30,29 @@ from pico_fsm.behaviour.mapping import (
 
 log = logging.getLogger(__name__)
 
-__all__ = ["ReplayError", "ReplayPlan", "ReplayStep"]
+__all__ = ["ReplayError", "ReplayPlan", "ReplayStep", "RoomTarget"]
+
+
+@dataclass
+class RoomTarget:
+    """A room to cross, from where PICO comes in to the mouth it leaves by, along what exploring
+    drove there (odometry): ``track`` from the mouth entered by (``entry_heading`` into the
+    room) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
+    its corridor leaves the room by (quarter turns). ``reached``: the track's last point PICO
+    has come near (``drive_to_mouth`` moves it on)."""
+
+    track: tuple[XY, ...]
+    entry_heading: int | None
+    out: int
+    reached: int = 0
+
+    @property
+    def entry_xy(self) -> XY:
+        return self.track[0]
+
+    @property
+    def xy(self) -> XY:
+        return self.track[-1]
 
 
 class ReplayError(Exception):
@@ -108,8 +130,10 @@ class ReplayPlan:
         self.graph = MapGraph.from_dict(graph) if isinstance(graph, Mapping) else graph
         self.way = self.graph.shortest_way() if self.graph is not None else None
         self.start_direction = "ahead"
+        self.rooms: list[RoomTarget] = []  # the rooms the way crosses, in order
         if self.graph is not None and self.way is not None:  # the tree path is not needed
             self._by_position: list[_PositionedStep] | None = _way_steps(self.graph, self.way)
+            self.rooms = _room_targets(self.graph, self.way)
             self.steps: list[ReplayStep] = [p.step for p in self._by_position]
         else:
             if self.graph is not None:
@@ -131,6 +155,8 @@ class ReplayPlan:
         self._arrived_at: tuple[XY, int] | None = None  # where, and heading (quarter turns)
         self._used: set[int] = set()  # positioned steps already driven
         self._current: ReplayStep | None = None
+        self._rooms_used: set[int] = set()  # rooms crossed (or given up)
+        self._room_target: RoomTarget | None = None
 
     @property
     def nodes(self) -> list[list[int]]:
@@ -228,11 +254,32 @@ class ReplayPlan:
         log.debug("replay: a dead end at %s (a room's mouth followed into); back", position_xy)
         self._current = None
 
-    def enter_room(self, entry_xy: XY) -> None:
-        """A replay maps no rooms."""
+    @property
+    def room_target(self) -> RoomTarget | None:
+        """The room being crossed and the mouth to make for (None: follow the wall)."""
+        return self._room_target
 
-    def leave_room(self, mouth_xy: XY) -> None:
-        """A replay maps no rooms."""
+    def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
+        """In a room: the way's next room entered within twice ``loop_tolerance_m`` of
+        ``entry_xy`` is crossed straight to its mouth; none: Drive Safe follows the wall."""
+        if self._room_target is not None:
+            return  # still crossing it (back from Safety)
+        xy = (float(entry_xy[0]), float(entry_xy[1]))
+        unused = [None if i in self._rooms_used else r.entry_xy for i, r in enumerate(self.rooms)]
+        found = find_revisit(xy, unused, 2.0 * self.loop_tolerance_m)
+        if found is None:
+            log.debug("replay: a room at %s not on the way; along its wall", xy)
+            return
+        self._rooms_used.add(found.node_index)
+        self._room_target = replace(self.rooms[found.node_index], reached=0)
+        log.debug("replay: across the room from %s to the mouth %s", xy, self._room_target.xy)
+
+    def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
+        """Out of the room (or the crossing given up): no mouth to make for any more."""
+        self._room_target = None
+
+    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+        """A replay records no room passages."""
 
     def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
         return False  # a replay knows no dead mouths: its way has none
@@ -284,14 +331,35 @@ def _positioned_steps(
 
 
 def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
-    """The positioned steps of a way over the mapped graph: every placed node after the start."""
+    """The positioned steps of a way over the mapped graph: every placed crossing after the
+    start (a room's mouths are no crossings: :func:`_room_targets`)."""
     out = []
     for hop in way.hops:
         node = graph.nodes[hop.node]
         if hop.enters is None or node.xy is None:
             continue  # the start: PICO drives off it, never arrives at it
+        if node.room is not None or ACROSS in (hop.enters, hop.leaves):
+            continue
         came = (hop.enters + 2) % 4
         direction = SLOTS[(hop.leaves - came) % 4]
         openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
         out.append(_PositionedStep(node.xy, hop.leaves, ReplayStep(direction, openings)))
+    return out
+
+
+def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
+    """The rooms a way over the mapped graph crosses: from the node entered by to the mouth
+    left by, with their positions and headings."""
+    out = []
+    for c in way.crossings:
+        first, last = graph.nodes[c.nodes[0]], graph.nodes[c.nodes[-1]]
+        track: list[XY] = []
+        for a, b in zip(c.nodes, c.nodes[1:], strict=False):
+            passage = graph.passages.get(frozenset({a, b}))
+            if passage is not None:
+                track.extend(passage.from_(a)[1 if track else 0 :])
+        if len(track) < 2 or last.out is None:
+            continue
+        entry = None if first.out is None else (first.out + 2) % 4
+        out.append(RoomTarget(tuple(track), entry, last.out))
     return out

@@ -1,0 +1,166 @@
+"""Across a room on the replay, along exploring's track with its corners cut (``ToMouth``).
+
+Exploring crosses a room by following its wall (``pico_fsm.behaviour.rooms``), which is the long
+way round; the mapped graph keeps what it drove there as a room passage (odometry points from
+the mouth it entered by, or the spawn, to the mouth it left by; ``pico_fsm.behaviour.mapgraph``)
+and each mouth's corridor heading. On the replay the plan names the room's track and mouth
+(``CrossingMap.room_target``), and ``drive_to_mouth`` drives it like a string pulled taut:
+
+1. it aims at the farthest point of the track (within ``look_m``) that the laser shows free
+   of anything nearer than ``clearance_m`` to the straight line there — free space exploring
+   drove through, the wall-following detours cut off;
+2. the track ends ``approach_m`` in front of the mouth, on its corridor's centre line, and at
+   the mouth: once there, along that line into the corridor with the seed's exponential decay
+   onto it, ψ = −atan(β·e) (e the offset from the line), until ``at_mouth`` hands over to
+   Normal.
+
+A heading error over ``turn_above_deg`` is turned on the spot first. Headings are maze axes
+corrected by the heading reference (``pico_fsm.behaviour.compass``). Safety still guards: a
+wall (or a pillar) nearer than its distance interrupts, and Drive Safe's history comes back.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_fsm.behaviour.geometry import wrap_angle
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.registry import library
+from pico_fsm.messages import STOP, Percept, Twist
+
+QUARTER = 0.5 * math.pi
+XY = tuple[float, float]
+
+
+def _axis(heading: int, pico: Pico) -> float:
+    """The odometry yaw of maze axis ``heading`` (quarter turns), drift-corrected."""
+    drift = pico.memory.yaw_drift_rad or 0.0
+    return heading * QUARTER + drift
+
+
+def line_offsets(xy: XY, mouth: XY, axis_rad: float) -> tuple[float, float]:
+    """(along, across) of ``xy`` on the line through ``mouth`` along ``axis_rad``: metres past
+    the mouth (negative: before it), and left of the line."""
+    dx, dy = xy[0] - mouth[0], xy[1] - mouth[1]
+    c, s = math.cos(axis_rad), math.sin(axis_rad)
+    return dx * c + dy * s, -dx * s + dy * c
+
+
+def visible(percept: Percept, points: np.ndarray, clearance_m: float) -> np.ndarray:
+    """Per odometry point (rows of ``points``): whether the straight line from PICO to it is
+    free, in the latest view, of anything nearer than ``clearance_m`` to it. A point outside
+    the laser's field of view is not."""
+    pose = percept.odometry
+    rel = points - np.array([pose.x, pose.y])
+    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+    fx, fy = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]  # robot frame
+    dist = np.hypot(fx, fy)
+    angles, ranges = np.asarray(percept.angles), np.asarray(percept.ranges, dtype=float)
+    usable = np.isfinite(ranges)
+    if percept.valid is not None and len(percept.valid) == len(ranges):
+        usable &= np.asarray(percept.valid)
+    ox, oy = ranges[usable] * np.cos(angles[usable]), ranges[usable] * np.sin(angles[usable])
+    ux, uy = fx / np.maximum(dist, 1e-9), fy / np.maximum(dist, 1e-9)
+    along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
+    across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
+    blocked = (along > 0.0) & (along < dist[:, None] + clearance_m) & (across < clearance_m)
+    bearing = np.arctan2(fy, fx)
+    in_view = (bearing >= angles[0]) & (bearing <= angles[-1]) if len(angles) else bearing < 0
+    return in_view & ~blocked.any(axis=1)
+
+
+@library.controller("drive_to_mouth")
+def drive_to_mouth(
+    pico: Pico,
+    speed_mps: float = 0.25,
+    approach_m: float = 0.6,
+    clearance_m: float = 0.35,
+    look_m: float = 6.0,
+    reach_m: float = 0.4,
+    beta: float = 2.0,
+    max_heading_deg: float = 60.0,
+    gain: float = 2.0,
+    max_angular_rps: float = 0.8,
+    turn_above_deg: float = 40.0,
+    turn_rps: float = 0.6,
+    slow_down: float = 0.6,
+) -> Twist:
+    """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
+    target = pico.mapper.room_target if pico.mapper is not None else None
+    p = pico.percept
+    if target is None or p is None:
+        return STOP
+    xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
+    out_axis = _axis(target.out, pico)
+    mouth = target.xy
+    front = (mouth[0] - approach_m * math.cos(out_axis), mouth[1] - approach_m * math.sin(out_axis))
+    track = np.array([*target.track[:-1], front, mouth], dtype=float)
+    last = len(track) - 1
+    d = np.hypot(track[:, 0] - xy[0], track[:, 1] - xy[1])
+    ahead = d[target.reached :]
+    k = int(np.argmin(ahead))
+    if ahead[k] < reach_m:
+        target.reached += k
+    along, across = line_offsets(xy, mouth, out_axis)
+    if target.reached >= last - 1 or along >= -approach_m:  # onto the mouth's line, and in
+        cap = math.radians(max_heading_deg)
+        want = out_axis - max(-cap, min(cap, math.atan(beta * across)))
+    else:
+        candidates = np.arange(target.reached + 1, last)  # up to the point before the mouth
+        near = candidates[d[candidates] <= look_m]
+        seen = near[visible(p, track[near], clearance_m)] if near.size else near
+        j = int(seen.max()) if seen.size else target.reached + 1
+        want = math.atan2(track[j, 1] - xy[1], track[j, 0] - xy[0])
+    err = wrap_angle(want - yaw)
+    limit = math.radians(turn_above_deg)
+    if abs(err) > limit:
+        return Twist(angular_z=math.copysign(turn_rps, err))
+    speed = speed_mps * (1.0 - slow_down * abs(err) / limit)
+    return Twist(linear_x=speed, angular_z=max(-max_angular_rps, min(max_angular_rps, gain * err)))
+
+
+@library.action("trace_room")
+def trace_room(pico: Pico, sample_m: float = 0.25) -> None:
+    """Every tick in a room: the map records where PICO drives (a point every ``sample_m``),
+    the room passage a replay drives again."""
+    if pico.mapper is not None and pico.percept is not None:
+        pico.mapper.trace((pico.percept.odometry.x, pico.percept.odometry.y), sample_m)
+
+
+@library.condition("room_shortcut")
+def room_shortcut(pico: Pico) -> bool:
+    """The map names a mouth to make for straight across this room (a replay)."""
+    return pico.mapper is not None and pico.mapper.room_target is not None
+
+
+def _past_mouth_m(pico: Pico) -> float | None:
+    # How far PICO is past the replay's mouth along its corridor (None: no mouth to make for).
+    target = pico.mapper.room_target if pico.mapper is not None else None
+    p = pico.percept
+    if target is None or p is None:
+        return None
+    along, _ = line_offsets((p.odometry.x, p.odometry.y), target.xy, _axis(target.out, pico))
+    return along
+
+
+@library.condition("at_mouth")
+def at_mouth(pico: Pico, past_m: float = -0.3) -> bool:
+    """PICO is at the replay's mouth: at least ``past_m`` past it along its corridor (negative:
+    before it), near where exploring left the room into the corridor."""
+    along = _past_mouth_m(pico)
+    return along is not None and along >= past_m
+
+
+@library.condition("past_mouth")
+def past_mouth(pico: Pico, past_m: float = 0.3) -> bool:
+    """PICO is ``past_m`` or more beyond the replay's mouth, in its corridor."""
+    along = _past_mouth_m(pico)
+    return along is not None and along >= past_m
+
+
+@library.condition("crossing_overdue")
+def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
+    """Crossing the room (since ToMouth was entered) has taken longer than ``seconds``."""
+    return pico.t - pico.state_entered_t > seconds
