@@ -298,3 +298,36 @@ def test_a_ring_explored_the_long_way_round_is_replayed_the_short_way(tmp_path, 
     assert [c["choice"] for c in by_graph["crossings"]] == ["left", "right", "left"]
     assert by_graph["distance_m"] < 0.5 * by_tree["distance_m"] < 0.5 * explored["distance_m"]
     assert by_graph["exploration_ratio"] <= 1.1 and not by_graph["collisions"]
+
+
+# A 2 x 3-cell start room with two mouths in its bottom wall: right first, PICO follows the wall
+# into the right one (a dead end), back out and round the room to the left one and the exit.
+ROOM_GRID = """\
+o---o---o---o
+|           |
+o   o   o   o
+|     ^     |
+o   o---o   o
+|   |   |   |
+o   o   o   o
+|   |   |   |
+o   o---o---o
+"""
+
+
+def test_a_room_explored_along_its_wall_is_replayed_straight_across(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    maze = tmp_path / "room.yaml"
+    body = "".join(f"  {line}\n" for line in ROOM_GRID.splitlines())
+    maze.write_text(f"name: room\ncell_size_m: 1.0\nwall_thickness_m: 0.1\ngrid: |\n{body}")
+    code, explored = _run_json(capsys, str(maze), "--out", str(tmp_path / "explore"))
+    assert code == 0 and explored["solved"] and not explored["collisions"]
+    graph = explored["mapped_graph"]
+    assert graph["nodes"][0].get("room") == 0 and len(graph["room_passages"]) == 2
+    code, replayed = _run_json(
+        capsys, str(maze), "--replay", str(tmp_path / "explore" / "summary.json")
+    )
+    assert code == 0 and replayed["solved"] and not replayed["collisions"]
+    assert "DriveSafe_ToMouth" in replayed["states_visited"]
+    assert "DriveSafe_ToMouth" not in explored["states_visited"]
+    # the wall followed round the room and into the dead end: 11 m; straight across: 3.4 m
+    assert replayed["exploration_ratio"] <= 1.1 < 2 * 1.1 < explored["exploration_ratio"]

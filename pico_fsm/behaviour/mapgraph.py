@@ -260,30 +260,30 @@ class MapGraph:
         heading: int,
         tolerance_m: float = 0.5,
         start: bool = False,
-        again: bool = False,
     ) -> int:
         """The corridor being driven (heading ``heading``) ends in a room at ``at``: the mouth's
-        node (a known mouth within ``tolerance_m`` whose corridor leaves by the opposite
-        heading, else a new one of a new room). ``start``: PICO spawned in this room, the spawn
-        is its node. ``again``: back into the room last left (the Mapper knows it: returning
-        from its mouth's dead ends, or a mouth that was no corridor): a mouth of that room, if
-        one lies there. Already in a room: nothing. Returns the node (-1: none)."""
+        node. Within twice ``tolerance_m`` of the mouth PICO last left a room by, that mouth
+        (back from its dead ends, or it was no corridor); else a known mouth within
+        ``tolerance_m`` whose corridor leaves by the opposite heading; else a new mouth of a
+        new room. ``start``: PICO spawned in this room, the spawn is its node. Already in a
+        room: nothing. Returns the node (-1: none)."""
         if self._in_room is not None:
             return -1
         xy = (float(at[0]), float(at[1]))
         dep, self._departure, self._at = self._departure, None, None
+        left_by = None if dep is None or self.nodes[dep.node].room is None else dep.node
+        left_xy = None if left_by is None else self.nodes[left_by].xy
         if start:
             node = START
             self.nodes[START].room = self._new_room()
             if self.nodes[START].xy is None:
                 self.nodes[START].xy = xy
-        elif again and self._last_room is not None:
-            found = self._mouth_at(xy, _opposite(heading), self._last_room, tolerance_m)
-            self._in_room = self._last_room
-            if found is not None and dep is not None:
-                self._add_passage(dep, found, heading)
-            self._track, self._track_from = [xy], found
-            return -1 if found is None else found
+        elif (
+            left_by is not None
+            and left_xy is not None
+            and math.dist(xy, left_xy) <= 2 * tolerance_m
+        ):
+            node = left_by  # back into the room by the mouth it left by: no passage
         else:
             found = self._mouth_at(xy, _opposite(heading), None, tolerance_m)
             node = (

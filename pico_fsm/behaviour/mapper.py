@@ -337,10 +337,9 @@ class Mapper(RoomMapping):
         yaw; without it the last known heading): the graph gets the room's mouth."""
         top = self._nodes[-1] if self._nodes else None
         start = top is not None and len(self._nodes) == 1 and top.start and self._awaiting
-        again = top is not None and top.room
         super().enter_room(entry_xy)
         heading = self._heading if heading_rad is None else heading_index(heading_rad)
-        self.graph.enter_room(entry_xy, heading, self.loop_tolerance_m, start, again)
+        self.graph.enter_room(entry_xy, heading, self.loop_tolerance_m, start)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (see :meth:`RoomMapping.leave_room`) heading ``heading_rad``: the

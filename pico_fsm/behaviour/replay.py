@@ -10,6 +10,7 @@ tree path of ``final_map``; ``pico_fsm.behaviour.map_summary`` reads them from a
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
@@ -39,12 +40,14 @@ class RoomTarget:
     drove there (odometry): ``track`` from the mouth entered by (``entry_heading`` into the
     room) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
     its corridor leaves the room by (quarter turns). ``reached``: the track's last point PICO
-    has come near (``drive_to_mouth`` moves it on)."""
+    has come near, ``aim``: the one it makes for (``drive_to_mouth`` moves them on)."""
 
     track: tuple[XY, ...]
     entry_heading: int | None
     out: int
     reached: int = 0
+    aim: int = 0
+    order: int = 0  # the hop of the way it leaves the room at
 
     @property
     def entry_xy(self) -> XY:
@@ -131,9 +134,11 @@ class ReplayPlan:
         self.way = self.graph.shortest_way() if self.graph is not None else None
         self.start_direction = "ahead"
         self.rooms: list[RoomTarget] = []  # the rooms the way crosses, in order
+        self._stops: list[tuple[int, XY]] = []  # (hop, position) the way passes, in order
         if self.graph is not None and self.way is not None:  # the tree path is not needed
             self._by_position: list[_PositionedStep] | None = _way_steps(self.graph, self.way)
             self.rooms = _room_targets(self.graph, self.way)
+            self._stops = _way_stops(self.graph, self.way)
             self.steps: list[ReplayStep] = [p.step for p in self._by_position]
         else:
             if self.graph is not None:
@@ -156,6 +161,7 @@ class ReplayPlan:
         self._used: set[int] = set()  # positioned steps already driven
         self._current: ReplayStep | None = None
         self._rooms_used: set[int] = set()  # rooms crossed (or given up)
+        self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
 
     @property
@@ -225,10 +231,12 @@ class ReplayPlan:
         unused = [None if i in self._used else p.xy for i, p in enumerate(self._by_position)]
         found = find_revisit(xy, unused, self.loop_tolerance_m)  # as exploring recognises nodes
         if found is None:
-            return self._take(ReplayStep(_way_on(xy, seen), frozenset()))
+            toward = next((p for order, p in self._stops if order > self._progress), None)
+            return self._take(ReplayStep(_way_on(xy, seen, heading, toward), frozenset()))
         i = found.node_index
         self._used.add(i)
         self._next = len(self._used)
+        self._progress = max(self._progress, self._by_position[i].order)
         direction = SLOTS[(self._by_position[i].taken - heading - 2) % 4]
         if seen is not None and direction not in seen:
             raise ReplayError(
@@ -271,7 +279,8 @@ class ReplayPlan:
             log.debug("replay: a room at %s not on the way; along its wall", xy)
             return
         self._rooms_used.add(found.node_index)
-        self._room_target = replace(self.rooms[found.node_index], reached=0)
+        self._room_target = replace(self.rooms[found.node_index], reached=0, aim=0)
+        self._progress = max(self._progress, self._room_target.order)
         log.debug("replay: across the room from %s to the mouth %s", xy, self._room_target.xy)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
@@ -288,10 +297,35 @@ class ReplayPlan:
         return []  # the summary's final_map_poses are exploring's
 
 
-def _way_on(xy: XY, seen: set[str] | frozenset[str] | None) -> str:
+TOWARD_AHEAD = 0.3  # cosine: a next stop this much ahead or more keeps a replay straight on
+
+
+def _way_on(
+    xy: XY,
+    seen: set[str] | frozenset[str] | None,
+    heading: int | None = None,
+    toward: XY | None = None,
+) -> str:
     """At a crossing the stored solution does not list: straight on, as exploring went when it
-    drove through uncounted, or round a bend, where there is no other way on."""
+    drove through uncounted, or round a bend, where there is no other way on. Knowing where the
+    way goes next (``toward``, arrived ``heading``): the opening that points most that way
+    unless straight on does too (exploring crossed a room there along its wall, not stopping)."""
     ways_on = sorted(set(seen) - {"back"}) if seen is not None else ["ahead"]
+    if toward is not None and heading is not None and len(ways_on) > 1:
+        dx, dy = toward[0] - xy[0], toward[1] - xy[1]
+        norm = math.hypot(dx, dy) or 1.0
+        turn = {"right": -1, "ahead": 0, "left": 1}
+
+        def score(way: str) -> float:
+            a = (heading + turn[way]) * 0.5 * math.pi
+            return (math.cos(a) * dx + math.sin(a) * dy) / norm
+
+        if "ahead" not in ways_on or score("ahead") < TOWARD_AHEAD:
+            best = max(ways_on, key=score)
+            log.debug(
+                "replay: crossing at %s not in the solution; %s, towards %s", xy, best, toward
+            )
+            return best
     if "ahead" in ways_on:
         log.debug("replay: crossing at %s not in the solution; straight on", xy)
         return "ahead"
@@ -309,6 +343,7 @@ class _PositionedStep:
     xy: XY
     taken: int  # the absolute direction (quarter turns) the solution left by
     step: ReplayStep
+    order: int = 0  # its hop on the way
 
 
 def _positioned_steps(
@@ -343,8 +378,18 @@ def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
         came = (hop.enters + 2) % 4
         direction = SLOTS[(hop.leaves - came) % 4]
         openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
-        out.append(_PositionedStep(node.xy, hop.leaves, ReplayStep(direction, openings)))
+        step = ReplayStep(direction, openings)
+        out.append(_PositionedStep(node.xy, hop.leaves, step, way.hops.index(hop)))
     return out
+
+
+def _way_stops(graph: MapGraph, way: Way) -> list[tuple[int, XY]]:
+    """(hop, position) of every placed node of a way after the start, and of where exploring
+    got out: the places a replay passes, in order."""
+    stops = [(i, xy) for i, hop in enumerate(way.hops) if i and (xy := graph.nodes[hop.node].xy)]
+    if graph.exit is not None:
+        stops.append((len(way.hops), graph.exit.xy))
+    return stops
 
 
 def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
@@ -361,5 +406,6 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         if len(track) < 2 or last.out is None:
             continue
         entry = None if first.out is None else (first.out + 2) % 4
-        out.append(RoomTarget(tuple(track), entry, last.out))
+        order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
+        out.append(RoomTarget(tuple(track), entry, last.out, order=order))
     return out

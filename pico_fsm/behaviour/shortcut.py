@@ -104,14 +104,17 @@ def drive_to_mouth(
     if ahead[k] < reach_m:
         target.reached += k
     along, across = line_offsets(xy, mouth, out_axis)
-    if target.reached >= last - 1 or along >= -approach_m:  # onto the mouth's line, and in
+    on_line = along >= -approach_m and abs(across) <= reach_m
+    if target.reached >= last - 1 or on_line:  # in front of the mouth: along its line, and in
         cap = math.radians(max_heading_deg)
         want = out_axis - max(-cap, min(cap, math.atan(beta * across)))
     else:
         candidates = np.arange(target.reached + 1, last)  # up to the point before the mouth
         near = candidates[d[candidates] <= look_m]
         seen = near[visible(p, track[near], clearance_m)] if near.size else near
-        j = int(seen.max()) if seen.size else target.reached + 1
+        # the aim only moves on (a point seen free stays the aim while PICO turns towards it)
+        target.aim = max(target.aim, target.reached + 1, int(seen.max()) if seen.size else 0)
+        j = min(target.aim, last - 1)
         want = math.atan2(track[j, 1] - xy[1], track[j, 0] - xy[0])
     err = wrap_angle(want - yaw)
     limit = math.radians(turn_above_deg)
@@ -135,29 +138,31 @@ def room_shortcut(pico: Pico) -> bool:
     return pico.mapper is not None and pico.mapper.room_target is not None
 
 
-def _past_mouth_m(pico: Pico) -> float | None:
-    # How far PICO is past the replay's mouth along its corridor (None: no mouth to make for).
+def _mouth_offsets(pico: Pico) -> tuple[float, float] | None:
+    # (along, across) of PICO on the replay's mouth's line, once the track is driven up to the
+    # point in front of the mouth (None: not yet, or no mouth to make for).
     target = pico.mapper.room_target if pico.mapper is not None else None
     p = pico.percept
-    if target is None or p is None:
+    if target is None or p is None or target.reached < len(target.track) - 1:
         return None
-    along, _ = line_offsets((p.odometry.x, p.odometry.y), target.xy, _axis(target.out, pico))
-    return along
+    return line_offsets((p.odometry.x, p.odometry.y), target.xy, _axis(target.out, pico))
 
 
 @library.condition("at_mouth")
-def at_mouth(pico: Pico, past_m: float = -0.3) -> bool:
-    """PICO is at the replay's mouth: at least ``past_m`` past it along its corridor (negative:
-    before it), near where exploring left the room into the corridor."""
-    along = _past_mouth_m(pico)
-    return along is not None and along >= past_m
+def at_mouth(pico: Pico, past_m: float = -0.3, max_off_m: float = 0.4) -> bool:
+    """PICO is at the replay's mouth: the track driven up to it, at least ``past_m`` past it
+    along its corridor (negative: before it) and within ``max_off_m`` of its centre line —
+    near where exploring left the room into the corridor."""
+    at = _mouth_offsets(pico)
+    return at is not None and at[0] >= past_m and abs(at[1]) <= max_off_m
 
 
 @library.condition("past_mouth")
-def past_mouth(pico: Pico, past_m: float = 0.3) -> bool:
-    """PICO is ``past_m`` or more beyond the replay's mouth, in its corridor."""
-    along = _past_mouth_m(pico)
-    return along is not None and along >= past_m
+def past_mouth(pico: Pico, past_m: float = 0.3, max_off_m: float = 0.5) -> bool:
+    """PICO is ``past_m`` or more beyond the replay's mouth (the track driven up to it), within
+    ``max_off_m`` of its centre line: in its corridor."""
+    at = _mouth_offsets(pico)
+    return at is not None and at[0] >= past_m and abs(at[1]) <= max_off_m
 
 
 @library.condition("crossing_overdue")

@@ -1,0 +1,76 @@
+"""The replay's way across a room: what the laser shows free, and where ToMouth steers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.replay import ReplayPlan, RoomTarget
+from pico_fsm.behaviour.shortcut import at_mouth, drive_to_mouth, line_offsets, visible
+from pico_fsm.messages import Extrema, Percept, Pose
+
+ANGLES = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
+
+
+def wall_ahead_percept(x_m: float = 1.0, pose: Pose = Pose(0.0, 0.0, 0.0)) -> Percept:
+    """Open 5 m all round, but a wall 0.6 m wide straight ahead at ``x_m``."""
+    ranges = np.full(ANGLES.size, 5.0)
+    y = np.tan(ANGLES) * x_m
+    ahead = (np.abs(ANGLES) < 0.5 * math.pi) & (np.abs(y) <= 0.3)
+    ranges[ahead] = x_m / np.cos(ANGLES[ahead])
+    return Percept(0.0, Extrema((), ()), ranges, ANGLES, pose)
+
+
+def test_a_point_behind_a_wall_or_behind_pico_is_not_visible() -> None:
+    p = wall_ahead_percept()
+    points = np.array([[2.0, 0.0], [0.0, 2.0], [2.0, 2.0], [-2.0, 0.0], [0.5, 0.0]])
+    assert visible(p, points, clearance_m=0.35).tolist() == [False, True, True, False, True]
+    # a line that passes the wall's end within the clearance is not free either
+    assert visible(p, np.array([[2.0, 0.9]]), clearance_m=0.35).tolist() == [False]
+    assert visible(p, np.array([[2.0, 0.9]]), clearance_m=0.1).tolist() == [True]
+
+
+def test_offsets_on_a_mouths_line() -> None:
+    along, across = line_offsets((1.0, 2.5), (1.0, 3.0), 0.5 * math.pi)  # mouth north at y=3
+    assert math.isclose(along, -0.5) and math.isclose(across, 0.0, abs_tol=1e-12)
+    along, across = line_offsets((0.8, 3.2), (1.0, 3.0), 0.5 * math.pi)
+    assert math.isclose(along, 0.2) and math.isclose(across, 0.2)  # west of it is its left
+
+
+def _plan_with(target: RoomTarget) -> ReplayPlan:
+    plan = ReplayPlan([])
+    plan._room_target = target
+    return plan
+
+
+def test_to_mouth_aims_past_the_wall_at_the_farthest_free_track_point() -> None:
+    # The track goes round the wall 2 m ahead (left of it) to a mouth far north-east.
+    track = ((0.0, 0.0), (1.0, 0.2), (2.5, 1.0), (4.0, 1.0), (4.0, 3.0))
+    target = RoomTarget(track, None, 1)  # its corridor leaves north
+    pico = Pico(percept=wall_ahead_percept(2.0), mapper=_plan_with(target))
+    twist = drive_to_mouth(pico)
+    # (4, 1) is hidden by the wall's end; (2.5, 1) is free, 22° left: it drives and turns left
+    assert twist.linear_x > 0.0 and twist.angular_z > 0.0
+    assert math.isclose(twist.angular_z, 2.0 * math.atan2(1.0, 2.5))  # gain x bearing
+    assert not at_mouth(pico)
+
+
+def test_to_mouth_turns_on_the_spot_when_the_way_is_behind() -> None:
+    track = ((0.0, 0.0), (-1.0, 0.0), (-2.0, 0.0))
+    target = RoomTarget(track, None, 2)  # west
+    pico = Pico(percept=wall_ahead_percept(), mapper=_plan_with(target))
+    twist = drive_to_mouth(pico)
+    assert twist.linear_x == 0.0 and twist.angular_z != 0.0
+
+
+def test_at_the_mouth_to_mouth_follows_its_centre_line_and_hands_over() -> None:
+    track = ((0.0, 0.0), (2.0, 0.0), (3.0, 0.0))
+    target = RoomTarget(track, None, 0, reached=2)  # east; PICO is 0.2 m left of the line
+    # (the track with the point in front of the mouth: 0, 1, front, mouth; 2 reached)
+    pose = Pose(2.9, 0.2, 0.0)
+    pico = Pico(percept=wall_ahead_percept(5.0, pose), mapper=_plan_with(target))
+    twist = drive_to_mouth(pico)
+    assert twist.linear_x > 0.0 and twist.angular_z < 0.0  # back towards the line, to the right
+    assert at_mouth(pico)
