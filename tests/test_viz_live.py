@@ -16,13 +16,13 @@ from matplotlib.figure import Figure  # noqa: E402
 from pico_fsm.behaviour.runtime import Behaviour  # noqa: E402
 from pico_fsm.cli import main  # noqa: E402
 from pico_fsm.errors import InputError  # noqa: E402
+from pico_fsm.fsm.layout import diagram_layout  # noqa: E402
 from pico_fsm.paths import MACHINES_DIR, MAZES_DIR  # noqa: E402
 from pico_fsm.run import Session, run_episode  # noqa: E402
 from pico_fsm.sim.maze import load_maze  # noqa: E402
 from pico_fsm.viz.live import (  # noqa: E402
     LiveView,
     adopt,
-    diagram_layout,
     highlighted,
     reload_session,
 )
