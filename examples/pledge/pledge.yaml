@@ -31,6 +31,9 @@ states:
         speed_mps: 0.3
         gain: 1.5                # turn rate per radian of the lane's bearing
         max_turn_rps: 1.2
+        body_radius_m: 0.2       # PICO's disc (robot.yaml footprint_diameter_m / 2)
+        stop_margin_m: 0.05      # never drive the body nearer than this to what is ahead
+        slow_gain: 2.0           # speed cap, m/s per metre of room left ahead
 
 transitions:
   - name: AtWall

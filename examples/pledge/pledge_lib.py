@@ -105,12 +105,19 @@ def follow_right_wall(
     speed_mps: float = 0.3,
     gain: float = 1.5,
     max_turn_rps: float = 1.2,
+    body_radius_m: float = 0.2,
+    stop_margin_m: float = 0.05,
+    slow_gain: float = 2.0,
 ) -> Twist:
     """The right-hand rule, steered: head for the rightmost bearing (from ``right_deg`` round
     to ``left_deg``) along which a lane ``2 × clearance_m`` wide (else ``2 × tight_clearance_m``)
     is free for ``look_m``. Beside a
     wall that keeps PICO about ``clearance_m`` from it; where it ends, PICO turns round its end;
-    where nothing is free (a dead end), it turns left on the spot."""
+    where nothing is free (a dead end), it turns left on the spot.
+
+    PICO drives along its heading while it turns towards the lane, so its speed is also capped by
+    what lies in its own path (a lane as wide as its body plus ``stop_margin_m``): ``slow_gain``
+    per metre of room left before the body would come within ``stop_margin_m``."""
     p = model.percept
     ranges = p.raw if p.raw is not None else p.ranges
     keep = np.isfinite(ranges) & (ranges > 0)
@@ -123,8 +130,18 @@ def follow_right_wall(
             along, lateral = r * np.cos(a - bearing), r * np.sin(a - bearing)
             if not np.any((along > 0) & (along < look_m) & (np.abs(lateral) < half)):
                 turn = float(np.clip(gain * bearing, -max_turn_rps, max_turn_rps))
-                return Twist(speed_mps * max(0.0, math.cos(bearing)), turn)
+                room = _room_ahead(r, a, body_radius_m + stop_margin_m) - body_radius_m
+                cap = max(0.0, slow_gain * (room - stop_margin_m))
+                return Twist(min(speed_mps * max(0.0, math.cos(bearing)), cap), turn)
     return Twist(0.0, max_turn_rps)
+
+
+def _room_ahead(ranges: np.ndarray, angles: np.ndarray, half_width_m: float) -> float:
+    """How far ahead the nearest point in a lane ``2 × half_width_m`` wide along the heading
+    is, m (inf: nothing)."""
+    along, lateral = ranges * np.cos(angles), ranges * np.sin(angles)
+    inside = (along > 0) & (np.abs(lateral) < half_width_m)
+    return float(along[inside].min()) if inside.any() else math.inf
 
 
 def range_at(model: Any, bearing_deg: float, half_deg: float = 3.0) -> float:
