@@ -12,9 +12,10 @@ from pico_fsm.behaviour.shortcut import at_mouth, drive_to_mouth, line_offsets, 
 from pico_fsm.messages import Extrema, Percept, Pose
 
 ANGLES = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
+ORIGIN = Pose(0.0, 0.0, 0.0)
 
 
-def wall_ahead_percept(x_m: float = 1.0, pose: Pose = Pose(0.0, 0.0, 0.0)) -> Percept:
+def wall_ahead_percept(x_m: float = 1.0, pose: Pose = ORIGIN) -> Percept:
     """Open 5 m all round, but a wall 0.6 m wide straight ahead at ``x_m``."""
     ranges = np.full(ANGLES.size, 5.0)
     y = np.tan(ANGLES) * x_m
