@@ -172,7 +172,8 @@ states:
       max_heading_deg: 60.0
       gain: 2.0                  # 1/s
       max_angular_rps: 0.8
-      turn_above_deg: 40.0       # heading error beyond this: turn on the spot first
+      turn_above_deg: 40.0       # heading error beyond this: turn on the spot first ...
+      line_turn_deg: 15.0        # ... on the mouth's line beyond this (square to the corridor)
       turn_rps: 0.6
       slow_down: 0.6
 

@@ -402,7 +402,8 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         for a, b in zip(c.nodes, c.nodes[1:], strict=False):
             passage = graph.passages.get(frozenset({a, b}))
             if passage is not None:
-                track.extend(passage.from_(a)[1 if track else 0 :])
+                points = passage.from_(a)
+                track.extend(points[1:] if track and points[0] == track[-1] else points)
         if len(track) < 2 or last.out is None:
             continue
         entry = None if first.out is None else (first.out + 2) % 4

@@ -14,7 +14,8 @@ and each mouth's corridor heading. On the replay the plan names the room's track
    onto it, ψ = −atan(β·e) (e the offset from the line), until ``at_mouth`` hands over to
    Normal.
 
-A heading error over ``turn_above_deg`` is turned on the spot first. Headings are maze axes
+A heading error over ``turn_above_deg`` (on the mouth's line: ``line_turn_deg``) is turned on
+the spot first. Headings are maze axes
 corrected by the heading reference (``pico_fsm.behaviour.compass``). Safety still guards: a
 wall (or a pillar) nearer than its distance interrupts, and Drive Safe's history comes back.
 """
@@ -84,6 +85,7 @@ def drive_to_mouth(
     gain: float = 2.0,
     max_angular_rps: float = 0.8,
     turn_above_deg: float = 40.0,
+    line_turn_deg: float = 15.0,
     turn_rps: float = 0.6,
     slow_down: float = 0.6,
 ) -> Twist:
@@ -104,10 +106,12 @@ def drive_to_mouth(
     if ahead[k] < reach_m:
         target.reached += k
     along, across = line_offsets(xy, mouth, out_axis)
-    on_line = along >= -approach_m and abs(across) <= reach_m
+    on_line = -approach_m <= along <= reach_m and abs(across) <= reach_m
+    limit = math.radians(turn_above_deg)
     if target.reached >= last - 1 or on_line:  # in front of the mouth: along its line, and in
         cap = math.radians(max_heading_deg)
         want = out_axis - max(-cap, min(cap, math.atan(beta * across)))
+        limit = math.radians(line_turn_deg)  # square to the corridor before going in
     else:
         candidates = np.arange(target.reached + 1, last)  # up to the point before the mouth
         near = candidates[d[candidates] <= look_m]
@@ -117,7 +121,6 @@ def drive_to_mouth(
         j = min(target.aim, last - 1)
         want = math.atan2(track[j, 1] - xy[1], track[j, 0] - xy[0])
     err = wrap_angle(want - yaw)
-    limit = math.radians(turn_above_deg)
     if abs(err) > limit:
         return Twist(angular_z=math.copysign(turn_rps, err))
     speed = speed_mps * (1.0 - slow_down * abs(err) / limit)
