@@ -68,10 +68,14 @@ def test_to_mouth_turns_on_the_spot_when_the_way_is_behind() -> None:
 
 def test_at_the_mouth_to_mouth_follows_its_centre_line_and_hands_over() -> None:
     track = ((0.0, 0.0), (2.0, 0.0), (3.0, 0.0))
-    target = RoomTarget(track, None, 0, reached=2)  # east; PICO is 0.2 m left of the line
+    target = RoomTarget(track, None, 0, reached=2)  # east; PICO is 5 cm left of the line
     # (the track with the point in front of the mouth: 0, 1, front, mouth; 2 reached)
-    pose = Pose(2.9, 0.2, 0.0)
+    pose = Pose(2.9, 0.05, 0.0)
     pico = Pico(percept=wall_ahead_percept(5.0, pose), mapper=_plan_with(target))
     twist = drive_to_mouth(pico)
     assert twist.linear_x > 0.0 and twist.angular_z < 0.0  # back towards the line, to the right
     assert at_mouth(pico)
+    # 0.2 m off: more than line_turn_deg to turn (atan(2 x 0.2) = 22°): square up first
+    pico.percept = wall_ahead_percept(5.0, Pose(2.9, 0.2, 0.0))
+    twist = drive_to_mouth(pico)
+    assert twist.linear_x == 0.0 and twist.angular_z < 0.0
