@@ -98,6 +98,8 @@ states:
     params:
       speed_mps: 0.1            # blind backwards (the laser sees 270° ahead): 1 s, 10 cm
       angular_rps: 0.4          # turning away from the nearest thing seen
+      body_radius_m: 0.2        # robot.yaml footprint_diameter_m / 2
+      rear_margin_m: 0.15       # something seen this near the path backwards: only turn
     on_enter:
       - {name: count, params: {counter: back_offs}}
       - restart_progress

@@ -9,6 +9,7 @@ import pytest
 from test_behaviour_scene import Eye, corridor_walls, crossing_walls, percept_at
 
 from pico_fsm.behaviour.controllers import (
+    back_off,
     enter_crossing,
     exit_crossing,
     follow_corridor,
@@ -203,6 +204,17 @@ def test_safety_escape_moves_away_from_the_closest_wall(
     assert np.sign(round(twist.linear_x, 9)) == v_sign
     assert np.sign(round(twist.angular_z, 9)) == w_sign
     assert abs(twist.linear_x) <= 0.05 and abs(twist.angular_z) <= 0.4
+
+
+def test_back_off_reverses_only_where_the_rear_beams_see_room() -> None:
+    # In a 1 m corridor with nothing behind: creep backwards.
+    free = back_off(pico_seeing(corridor_walls(1.0)), speed_mps=0.1, angular_rps=0.4)
+    assert free.linear_x == -0.1
+    # A wall across the corridor 0.3 m behind the centre: the beams near ±135° see it in the
+    # lane the body would back into, so PICO only turns (a disc turning touches nothing).
+    walls = [*corridor_walls(1.0), (-0.3, -0.5, -0.3, 0.5)]
+    blocked = back_off(pico_seeing(walls), speed_mps=0.1, angular_rps=0.4)
+    assert blocked.linear_x == 0.0 and abs(blocked.angular_z) == 0.4
 
 
 def test_stop_is_a_zero_twist() -> None:

@@ -510,13 +510,39 @@ def follow_wall(
 
 
 @library.controller("back_off")
-def back_off(pico: Pico, speed_mps: float = 0.1, angular_rps: float = 0.4) -> Twist:
+def back_off(
+    pico: Pico,
+    speed_mps: float = 0.1,
+    angular_rps: float = 0.4,
+    body_radius_m: float = 0.2,
+    rear_margin_m: float = 0.15,
+) -> Twist:
     """No progress: creep backwards, turning away from the nearest thing seen (PICO's laser has
-    no view behind it, so slowly and briefly: the way it came in is the way that was free)."""
+    no view behind it, so slowly and briefly: the way it came in is the way that was free).
+
+    Where the rearmost beams (out to ±135°) show something in the lane the body would back into
+    (``body_radius_m`` plus ``rear_margin_m`` to either side and behind), it only turns: a disc
+    turning on the spot touches nothing."""
     near = nearest_in(pico, -135.0, 135.0)
-    if near is None:
-        return Twist(linear_x=-speed_mps)
-    return Twist(linear_x=-speed_mps, angular_z=-math.copysign(angular_rps, near[0]))
+    turn = 0.0 if near is None else -math.copysign(angular_rps, near[0])
+    if _behind_blocked(pico, body_radius_m + rear_margin_m):
+        return Twist(linear_x=0.0, angular_z=turn or angular_rps)
+    return Twist(linear_x=-speed_mps, angular_z=turn)
+
+
+def _behind_blocked(pico: Pico, reach_m: float) -> bool:
+    """Whether a seen point lies in the lane PICO would back into: ``reach_m`` to either side
+    of its centre line and up to ``reach_m`` behind its centre."""
+    p = pico.percept
+    if p is None or not len(p.angles):
+        return False
+    ranges = np.asarray(p.ranges, dtype=float)
+    usable = np.isfinite(ranges) & (ranges > 0)
+    if p.valid is not None and len(p.valid) == len(p.angles):
+        usable &= np.asarray(p.valid)
+    along = ranges[usable] * np.cos(p.angles[usable])
+    lateral = ranges[usable] * np.sin(p.angles[usable])
+    return bool(np.any((along < 0) & (along > -reach_m) & (np.abs(lateral) < reach_m)))
 
 
 @library.controller("straight_ahead")
