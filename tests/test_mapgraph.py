@@ -216,7 +216,7 @@ def test_the_mapper_tells_the_graph_when_pico_crosses_a_room() -> None:
     (passage,) = g.passages.values()
     assert passage.track == ((1.0, 2.0), (1.5, 2.5), (2.0, 2.55), (2.5, 2.5), (3.0, 2.0))
     way = g.shortest_way()
-    assert way is not None and [c.out for c in way.crossings] == [E]
+    assert way is not None and [c.out for c in way.room_crossings] == [E]
     assert not any(e.via_room for e in g.edges)
     restored = MapGraph.from_dict(g.to_dict())
     again = restored.shortest_way()

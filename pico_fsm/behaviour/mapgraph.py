@@ -24,7 +24,7 @@ PICO entered or left a room by is a node of that room (its odometry position at 
 end, and ``out``, the heading a corridor leaves the room by there), as is the spawn of a start
 in a room. What PICO drove between entering and leaving (``trace``: a point every so often) is a
 room passage between the two nodes, with that track: free space a replay can drive again,
-cutting its corners where the laser shows them free (:attr:`Way.crossings`), instead of
+cutting its corners where the laser shows them free (:attr:`Way.room_crossings`), instead of
 following the wall.
 
     g.enter_room((2.0, 2.0), 0)             # the corridor east ends in a room: mouth node 3
@@ -53,7 +53,7 @@ from pico_fsm.behaviour.loops import XY
 
 __all__ = [
     "ACROSS",
-    "Crossing",
+    "RoomCrossing",
     "Edge",
     "Exit",
     "GraphNode",
@@ -121,7 +121,7 @@ class RoomPassage:
 
 
 @dataclass(frozen=True)
-class Crossing:
+class RoomCrossing:
     """A room crossed on a way: through ``nodes`` (the mouth entered by, or the spawn, to the
     mouth left by, heading ``out`` into its corridor), along the room passages between them."""
 
@@ -135,21 +135,21 @@ ACROSS = -1  # a Hop's heading across a room (left by / arrived with): no corrid
 @dataclass(frozen=True)
 class Way:
     """The shortest way out: its nodes from the start to the exit node, and its length. A hop
-    left (or arrived at) ``ACROSS`` crosses a room; ``crossings`` lists those."""
+    left (or arrived at) ``ACROSS`` crosses a room; ``room_crossings`` lists those."""
 
     hops: tuple[Hop, ...]
     length_m: float
 
     @property
-    def crossings(self) -> tuple[Crossing, ...]:
+    def room_crossings(self) -> tuple[RoomCrossing, ...]:
         """The rooms crossed, in order (hops straight on across one room are one crossing)."""
-        out: list[Crossing] = []
+        out: list[RoomCrossing] = []
         through: list[int] = []
         for hop in self.hops:
             if hop.leaves == ACROSS:
                 through.append(hop.node)
             elif through:
-                out.append(Crossing((*through, hop.node), hop.leaves))
+                out.append(RoomCrossing((*through, hop.node), hop.leaves))
                 through = []
         return tuple(out)
 

@@ -396,7 +396,7 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
     """The rooms a way over the mapped graph crosses: from the node entered by to the mouth
     left by, with their positions and headings."""
     out = []
-    for c in way.crossings:
+    for c in way.room_crossings:
         first, last = graph.nodes[c.nodes[0]], graph.nodes[c.nodes[-1]]
         track: list[XY] = []
         for a, b in zip(c.nodes, c.nodes[1:], strict=False):

@@ -27,12 +27,12 @@ import math
 import numpy as np
 
 from pico_fsm.behaviour.geometry import wrap_angle
+from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
 from pico_fsm.messages import STOP, Percept, Twist
 
 QUARTER = 0.5 * math.pi
-XY = tuple[float, float]
 
 
 def _axis(heading: int, pico: Pico) -> float:
