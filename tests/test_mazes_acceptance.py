@@ -97,7 +97,10 @@ def test_replaying_the_solution_drives_it_without_exploring(
     assert row["replay_collisions"] == 0, row
     assert row["replay_ratio"] <= max_ratio, row
     assert row["replay_distance_m"] >= row["geodesic_path_m"], row
-    assert row["replay_distance_m"] <= row["distance_m"], row  # no exploration this time
+    # No exploration this time: no longer than exploring drove, give or take the few cm by which
+    # a room's track pulled taut differs from a way exploring already drove straight (there
+    # gen_3x7_c1.17 made for the exit seen across an open area: 5.58 m explored, 5.61 replayed).
+    assert row["replay_distance_m"] <= row["distance_m"] + 0.1, row
 
 
 def test_totals_count_replays_and_their_collisions_fail_the_target() -> None:
