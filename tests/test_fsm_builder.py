@@ -216,3 +216,85 @@ def test_during_actions_run_every_tick_outermost_first_after_the_transitions(
     b.step(percept(0.05))  # the transition fires first, then the new leaf B runs (only Outer's)
     assert b.state == "Outer_B"
     assert b.pico.memory.extra["log"][4:] == ["outer"]
+
+
+CALLS: list[str] = []
+
+
+@condition("tb_counted")
+def tb_counted(pico: Pico, key: str = "a") -> bool:
+    """Test-only: a flag in memory.extra, each evaluation recorded in CALLS."""
+    CALLS.append(key)
+    return bool(pico.memory.extra.get(key))
+
+
+SHARED = """\
+name: Shared
+initial: A
+states:
+  - {name: A, controller: tb_speed}
+  - {name: B, controller: tb_speed}
+  - {name: C, controller: tb_speed}
+transitions:
+  - {source: A, dest: B, conditions: [{name: tb_counted, params: {key: near}},
+                                      {name: tb_counted, params: {key: ab}}]}
+  - {source: A, dest: C, conditions: [{name: tb_counted, params: {key: near}}],
+     unless: [{name: tb_counted, params: {key: ab}}]}
+  - {source: B, dest: A, conditions: [{name: tb_counted, params: {key: back}}]}
+"""
+
+
+def test_a_condition_is_evaluated_once_per_tick_however_many_transitions_read_it(
+    tmp_path: Path,
+) -> None:
+    p = tmp_path / "shared.yaml"
+    p.write_text(SHARED, encoding="utf-8")
+    pico = Pico()
+    built = build_machine(load_machine(p, libraries=LIBS), pico)
+    CALLS.clear()
+    pico.memory.extra.update(near=False, ab=False)
+    assert built.tick() is None  # A→B and A→C both read `near` first: one evaluation
+    assert CALLS == ["near"] and built.state == "A"
+    CALLS.clear()
+    pico.memory.extra.update(near=True, ab=True)
+    assert built.tick() is not None and built.state == "B"
+    # the pre-check and transitions' own check of the firing transition: one evaluation each
+    assert CALLS == ["near", "ab"]
+    CALLS.clear()
+    assert built.tick() is None and CALLS == ["back"]  # a new tick evaluates again
+    fn = built.candidates["B"]["tick"][0][0][0]
+    CALLS.clear()
+    fn(), fn()  # outside a tick (a test, a tool) every call evaluates
+    assert CALLS == ["back", "back"]
+
+
+def test_guards_first_and_transitions_dispatch_run_the_same_machine(top: Path) -> None:
+    """The pre-check (``tick``) against its reference (``tick_by_transitions``): the same
+    states, fired transitions, counts and actions over a sequence of inputs."""
+    inputs = [
+        {"close": True},
+        {"close": True, "ab": True},
+        {},
+        {"centre": True},
+        {"turned": True},
+        {"close": True},
+        {},
+        {"ab": True},
+        {"exit": True},
+        {"stuck": True},
+    ]
+    runs = []
+    for method in ("tick", "tick_by_transitions"):
+        pico = Pico()
+        built = build_machine(load_machine(top, libraries=LIBS), pico)
+        seen = []
+        for flags in inputs:
+            pico.memory.extra.update(
+                dict.fromkeys(("close", "ab", "centre", "turned", "exit", "stuck"), False)
+            )
+            pico.memory.extra.update(flags)
+            fired = getattr(built, method)()
+            seen.append((built.state, fired.id if fired else None))
+        runs.append((seen, dict(built.counts), list(pico.memory.extra.get("log", []))))
+    assert runs[0] == runs[1]
+    assert {s for s, _ in runs[0][0]} >= {"Kid_Safe", "Kid_A", "Turn", "Kid_B", "Done"}

@@ -7,9 +7,13 @@ machine it moves less than the wall time. ``--numpy-baseline`` also runs the sam
 the compiled kernels swapped for their numpy references (``RayCaster.cast_numpy``,
 ``Pipeline.process_numpy``, ``geometry.safety_ranges_numpy``) in the same process, prints the
 speed-up and whether both summaries are identical (they must be: the kernels are bit-exact).
+``--fsm-baseline`` likewise runs the episode with the machine ticked by transitions' own dispatch
+on every tick (``BuiltMachine.tick_by_transitions``: no guard pre-check, no per-tick condition
+memo) and prints the fsm stage's ratio and whether the summaries are identical.
 
     .venv/bin/python tools/bench_run.py [--scenario FILE --width W | --maze FILE] [--seed N]
-                                        [--max-time S] [--repeats N] [--numpy-baseline] [--json]
+                                        [--max-time S] [--repeats N] [--numpy-baseline]
+                                        [--fsm-baseline] [--json]
 """
 
 from __future__ import annotations
@@ -44,6 +48,19 @@ def numpy_references() -> Iterator[None]:
         yield
     finally:
         RayCaster.cast, Pipeline.process, geometry.safety_ranges = saved  # type: ignore[method-assign]
+
+
+@contextlib.contextmanager
+def transitions_dispatch() -> Iterator[None]:
+    """Every tick through transitions' trigger (the reference of the guard pre-check)."""
+    from pico_fsm.fsm.builder import BuiltMachine
+
+    saved = BuiltMachine.tick
+    BuiltMachine.tick = BuiltMachine.tick_by_transitions  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        BuiltMachine.tick = saved  # type: ignore[method-assign]
 
 
 def _once(args: argparse.Namespace) -> dict:
@@ -81,6 +98,11 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also run with the numpy references of the kernels; print the ratio",
     )
+    p.add_argument(
+        "--fsm-baseline",
+        action="store_true",
+        help="also run with transitions' dispatch on every tick; print the fsm stage's ratio",
+    )
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
     _once(args)  # warm-up: numba's import and the kernels' load, the YAML parser, the caches
@@ -109,6 +131,16 @@ def main(argv: list[str] | None = None) -> int:
             "ratio": round(slow["wall_time_s"] / best["wall_time_s"], 2),
             "identical": all(r["summary"] == best["summary"] for r in base + runs),
         }
+    if args.fsm_baseline:
+        with transitions_dispatch():
+            base = [_once(args) for _ in range(max(1, args.repeats))]
+        slow_fsm = min(r["stages"]["fsm"] for r in base)
+        best_fsm = min(r["stages"]["fsm"] for r in runs)
+        out["fsm_baseline"] = {
+            "fsm_ms_per_tick": slow_fsm,
+            "ratio": round(slow_fsm / max(best_fsm, 1e-9), 2),
+            "identical": all(r["summary"] == best["summary"] for r in base + runs),
+        }
     split = ", ".join(f"{k} {v:.3f}" for k, v in out["split_ms_per_tick"].items())
     print(
         f"{out['run']}: {out['sim_time_s']} s simulated in {out['wall_time_s']} s wall = "
@@ -120,6 +152,12 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"numpy references: {nb['wall_time_s']} s wall ({split} ms/tick); kernels"
             f" {nb['ratio']}x faster; summaries identical: {nb['identical']}"
+        )
+    if args.fsm_baseline:
+        fb = out["fsm_baseline"]
+        print(
+            f"transitions' dispatch every tick: fsm {fb['fsm_ms_per_tick']:.3f} ms/tick; guards"
+            f" first {fb['ratio']}x faster; summaries identical: {fb['identical']}"
         )
     if args.json:
         print(json.dumps(out))

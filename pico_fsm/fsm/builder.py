@@ -29,6 +29,16 @@ so transitions never looks a name up itself.
 
 The builder registers, for every leaf, its candidates in exactly this order with transitions
 (which tries a source state's transitions in insertion order and stops at the first that fires).
+
+**Per tick, guards first.** :meth:`BuiltMachine.tick` checks the active leaf's candidates' guards
+itself (the list built here, in the same order, with transitions' own test ``value == target``)
+and only calls transitions' trigger when one holds: most ticks fire nothing, and transitions'
+dispatch (state tree, event data, scoped lookups) costs more than the guards. When one holds,
+transitions runs the trigger as always — its conditions, callbacks and state change are what
+runs. A condition is evaluated at most once per tick for one (callable, parameters): several
+transitions share ``between_walls`` or ``stuck``, and transitions' own check of the firing
+transition's guards reads the values the pre-check computed. Conditions are reads of the model
+(at most idempotent within a tick, as ``stuck``); nothing changes the model between them.
 """
 
 from __future__ import annotations
@@ -73,6 +83,11 @@ class BuiltMachine:
     fired: list[TransitionSpec] = field(default_factory=list)  # this tick's (at most one)
     # Shallow history: compound path -> its child exited last (() is the machine itself).
     history: dict[StatePath, str] = field(default_factory=dict)
+    # leaf -> trigger -> the guards of each candidate, in the order transitions tries them:
+    # (callable, the value it must equal) for the history guard, conditions, unless.
+    candidates: dict[str, dict[str, list[Guards]]] = field(default_factory=dict)
+    serial: int = 0  # the tick being checked (memoised conditions' stamp); 0: outside a tick
+    _ticks: int = 0
 
     @property
     def state(self) -> str:
@@ -84,6 +99,24 @@ class BuiltMachine:
     def tick(self, trigger: str = "tick") -> TransitionSpec | None:
         """Fire ``trigger`` once; the declared transition that fired, or None."""
         self.fired.clear()
+        candidates = self.candidates.get(str(self.model.state), {}).get(trigger)
+        if not candidates:
+            return None  # transitions has none for this leaf either: nothing would fire
+        self._ticks += 1
+        self.serial = self._ticks
+        try:
+            if not any(all(fn() == want for fn, want in guards) for guards in candidates):
+                return None
+            self.machine.trigger_event(self.model, trigger)
+        finally:
+            self.serial = 0
+        return self.fired[0] if self.fired else None
+
+    def tick_by_transitions(self, trigger: str = "tick") -> TransitionSpec | None:
+        """The reference of :meth:`tick`: transitions' dispatch on every tick, each guard
+        evaluated where transitions evaluates it. ``tools/bench_run.py --fsm-baseline`` measures
+        against it; a test checks both give the same runs."""
+        self.fired.clear()
         self.machine.trigger_event(self.model, trigger)
         return self.fired[0] if self.fired else None
 
@@ -91,6 +124,31 @@ class BuiltMachine:
         """The active leaf's ``during`` actions (and its ancestors', outermost first)."""
         for act in self.during.get(self.state, ()):
             act()
+
+
+Guards = list[tuple[Callable[[], Any], bool]]
+
+
+class _PerTick:
+    """A bound condition evaluated at most once per tick (see the module doc); outside a tick
+    (``serial`` 0: a test or a tool calling it) every call evaluates it."""
+
+    __slots__ = ("built", "fn", "stamp", "value")
+
+    def __init__(self, built: BuiltMachine, fn: Callable[[], Any]) -> None:
+        self.built, self.fn, self.stamp, self.value = built, fn, 0, None
+
+    def __call__(self) -> Any:
+        serial = self.built.serial
+        if serial == 0:
+            return self.fn()
+        if self.stamp != serial:
+            self.value = self.fn()
+            self.stamp = serial
+        return self.value
+
+    def __repr__(self) -> str:  # transitions' debug log names the callable
+        return repr(self.fn)
 
 
 def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
@@ -109,6 +167,15 @@ def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
         name=spec.name,
     )
     built.machine = machine
+    shared: dict[tuple[Any, ...], _PerTick] = {}
+
+    def condition(call: CallSpec) -> _PerTick:
+        # One memo per (callable, parameters): the same condition written twice shares it.
+        key = (call.entry.fn if call.entry is not None else call.name, repr(call.params))
+        if key not in shared:
+            shared[key] = _PerTick(built, bind(call, model))
+        return shared[key]
+
     for leaf in spec.leaves():
         ctrl = spec.controller_of(leaf.path)
         if ctrl is not None:  # a final state may still drive (Exit: on out of the mouth)
@@ -116,15 +183,19 @@ def build_machine(spec: MachineSpec, model: Any) -> BuiltMachine:
         built.during[leaf.full_name] = [bind(a, model) for a in spec.during_of(leaf.path)]
         if leaf.final:
             continue
+        mine = built.candidates.setdefault(leaf.full_name, {})
         for t in spec.transitions_for_leaf(leaf.path):
-            conditions = [bind(c, model) for c in t.conditions]
+            conditions: list[Callable[[], Any]] = [condition(c) for c in t.conditions]
+            unless: list[Callable[[], Any]] = [condition(c) for c in t.unless]
             for dest, guard in _destinations(spec, built, t):
+                guards: Guards = [(fn, True) for fn in (*guard, *conditions)]
+                mine.setdefault(t.trigger, []).append(guards + [(fn, False) for fn in unless])
                 machine.add_transition(
                     t.trigger,
                     leaf.full_name,
                     full_name(dest),
                     conditions=[*guard, *conditions],
-                    unless=[bind(c, model) for c in t.unless],
+                    unless=[*unless],
                     before=[
                         functools.partial(_entering, built, leaf.path, dest),
                         *(bind(a, model) for a in t.before),
