@@ -107,6 +107,12 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     _once(args)  # warm-up: numba's import and the kernels' load, the YAML parser, the caches
     runs = [_once(args) for _ in range(max(1, args.repeats))]
+    fsm_base: list[dict] = []
+    if args.fsm_baseline:
+        for _ in range(max(1, args.repeats)):  # interleaved: the load moves between runs
+            with transitions_dispatch():
+                fsm_base.append(_once(args))
+            runs.append(_once(args))
     best = min(runs, key=lambda r: r["wall_time_s"] / max(r["sim_time_s"], 1e-9))
     ms_per_tick = 1000 * best["wall_time_s"] / max(best["ticks"], 1)
     out = {
@@ -132,14 +138,18 @@ def main(argv: list[str] | None = None) -> int:
             "identical": all(r["summary"] == best["summary"] for r in base + runs),
         }
     if args.fsm_baseline:
-        with transitions_dispatch():
-            base = [_once(args) for _ in range(max(1, args.repeats))]
-        slow_fsm = min(r["stages"]["fsm"] for r in base)
+        slow_fsm = min(r["stages"]["fsm"] for r in fsm_base)
         best_fsm = min(r["stages"]["fsm"] for r in runs)
+        slow_run = min(fsm_base, key=lambda r: r["wall_time_s"] / max(r["sim_time_s"], 1e-9))
         out["fsm_baseline"] = {
+            "wall_time_s": round(slow_run["wall_time_s"], 3),
+            "whole_run_ratio": round(slow_run["wall_time_s"] / best["wall_time_s"], 2),
+            "cpu_ratio": round(
+                min(r["cpu_time_s"] for r in fsm_base) / min(r["cpu_time_s"] for r in runs), 2
+            ),
             "fsm_ms_per_tick": slow_fsm,
             "ratio": round(slow_fsm / max(best_fsm, 1e-9), 2),
-            "identical": all(r["summary"] == best["summary"] for r in base + runs),
+            "identical": all(r["summary"] == best["summary"] for r in fsm_base + runs),
         }
     split = ", ".join(f"{k} {v:.3f}" for k, v in out["split_ms_per_tick"].items())
     print(
@@ -156,8 +166,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.fsm_baseline:
         fb = out["fsm_baseline"]
         print(
-            f"transitions' dispatch every tick: fsm {fb['fsm_ms_per_tick']:.3f} ms/tick; guards"
-            f" first {fb['ratio']}x faster; summaries identical: {fb['identical']}"
+            f"transitions' dispatch every tick: fsm {fb['fsm_ms_per_tick']:.3f} ms/tick,"
+            f" {fb['wall_time_s']} s wall; guards first: fsm {fb['ratio']}x, whole run"
+            f" {fb['whole_run_ratio']}x (CPU time {fb['cpu_ratio']}x) faster; summaries identical:"
+            f" {fb['identical']}"
         )
     if args.json:
         print(json.dumps(out))
