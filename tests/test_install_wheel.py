@@ -18,7 +18,8 @@ import pytest
 
 from pico_fsm.paths import ROOT
 
-pytestmark = pytest.mark.xdist_group("wheel")
+# The slowest single test: collected first so it overlaps the short ones (tests/conftest.py).
+pytestmark = [pytest.mark.xdist_group("wheel"), pytest.mark.early]
 
 
 def run(*cmd: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:

@@ -8,6 +8,7 @@ import shlex
 from pathlib import Path
 
 import pytest
+from conftest import SHARED_SCENARIOS, scenario_group
 
 from pico_fsm.cli import main
 from pico_fsm.paths import ROOT
@@ -30,8 +31,22 @@ def test_quick_start_is_the_two_make_commands() -> None:
     assert re.search(r"^run: ", makefile, re.M) and re.search(r"^test: ", makefile, re.M)
 
 
-@pytest.mark.parametrize("line", _examples())
-def test_readme_example_runs(line: str, tmp_path: Path, monkeypatch, capsys) -> None:
+# The examples that run a dozen episodes or a whole maze: collected first (tests/conftest.py).
+LONG = ("examples/pledge/scenarios", "--gif", "run --seed 1 --json", "perceive --drive")
+
+
+def _param(line: str) -> object:
+    """A README line; a scenario file whose cases the scenario suite runs too shares them."""
+    marks = [pytest.mark.early] if any(k in line for k in LONG) else []
+    shared = [s for s in SHARED_SCENARIOS if f"pico-fsm scenarios mazes/scenarios/{s}.yaml" in line]
+    marks += [scenario_group(s) for s in shared]
+    return pytest.param(line, marks=marks)
+
+
+@pytest.mark.parametrize("line", [_param(ln) for ln in _examples()])
+def test_readme_example_runs(
+    line: str, tmp_path: Path, monkeypatch, capsys, shared_scenario_runs
+) -> None:
     monkeypatch.chdir(tmp_path)
     argv = [
         str(ROOT / a) if a.startswith(("machines/", "mazes/", "examples/")) else a

@@ -1,25 +1,36 @@
 """Every scenario file, at every corridor width and seed, in closed loop (laser noise and dust on).
 
 These are the same runs as ``pico-fsm scenarios``; each case is one test so a failure names the
-scenario, the width and the seed.
+scenario, the width and the seed. The cases of the files that a command test runs too (the
+README's ``pico-fsm scenarios mazes/scenarios/t_crossing_left.yaml``, the JSON command on
+``dead_end``) are run once per worker and shared (tests/conftest.py).
 """
 
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+from conftest import SHARED_SCENARIOS, scenario_group
 
+from pico_fsm import scenarios
 from pico_fsm.cli import main
 from pico_fsm.paths import SCENARIOS_DIR
-from pico_fsm.scenarios import cases, load_scenarios, run_case
+from pico_fsm.scenarios import cases, load_scenarios
 
 CASES = list(cases(load_scenarios([SCENARIOS_DIR])))
 
 
-@pytest.mark.parametrize("case", CASES, ids=[f"{c.name}-seed{c.seed}" for c in CASES])
-def test_scenario(case) -> None:
-    result, _ = run_case(case)
+def _param(case: scenarios.Case) -> object:
+    stem = Path(case.scenario.file).stem
+    marks = [scenario_group(stem)] if stem in SHARED_SCENARIOS else []
+    return pytest.param(case, id=f"{case.name}-seed{case.seed}", marks=marks)
+
+
+@pytest.mark.parametrize("case", [_param(c) for c in CASES])
+def test_scenario(case, shared_scenario_runs) -> None:
+    result, _ = scenarios.run_case(case)
     assert result.passed, "; ".join(result.failures)
 
 
@@ -38,7 +49,8 @@ def test_every_crossing_type_has_scenarios() -> None:
     assert all(c.scenario.sensors.noise and c.scenario.sensors.dust for c in CASES)
 
 
-def test_scenarios_command_json_and_coverage(capsys) -> None:
+@scenario_group("dead_end")
+def test_scenarios_command_json_and_coverage(capsys, shared_scenario_runs) -> None:
     code = main(
         ["scenarios", str(SCENARIOS_DIR / "dead_end.yaml"), "--seeds", "1", "--json", "--coverage"]
     )

@@ -70,6 +70,7 @@ def _readme_signs_run() -> str:
 README_SIGNS = (ROOT / "README.md").read_text(encoding="utf-8")
 
 
+@pytest.mark.early  # a whole maze: collected first (tests/conftest.py)
 def test_readme_signs_run_follows_the_signs_out(tmp_path: Path, monkeypatch, capsys) -> None:
     monkeypatch.chdir(tmp_path)
     argv = [
