@@ -52,6 +52,7 @@ class Behaviour(Runner):
         self.mapper_factory = mapper_factory
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.is_pico = spec.uses(LIBRARY)
+        self._drives: dict[str, int] = {}  # state -> its Drive message (read every tick)
         super().__init__(spec)
 
     @classmethod
@@ -111,6 +112,7 @@ class Behaviour(Runner):
     def adopt_parts(self, fresh: Runner) -> None:
         assert isinstance(fresh, Behaviour)
         self.crossings, self.is_pico = fresh.crossings, fresh.is_pico
+        self._drives = {}  # the new spec's values
 
     # -- what the run loop and reports read --------------------------------------------------
 
@@ -126,8 +128,11 @@ class Behaviour(Runner):
         return self._drive_of(self.state)
 
     def _drive_of(self, state: str) -> int:
-        value = self.spec.value_of(self._paths[state], "drive")
-        return int(value) if value is not None else 0
+        drive = self._drives.get(state)
+        if drive is None:
+            value = self.spec.value_of(self._paths[state], "drive")
+            drive = self._drives[state] = int(value) if value is not None else 0
+        return drive
 
 
 def load_crossings(

@@ -127,6 +127,18 @@ def _check_bounds(meta: Any, value: Any, doc: Doc, path: PathKey) -> None:
             raise doc.error(path, f"must be odd, got {value}")
 
 
+_HINTS: dict[type, dict[str, Any]] = {}
+
+
+def _type_hints(cls: type) -> dict[str, Any]:
+    """``typing.get_type_hints`` of a config dataclass, resolved once per process (it evaluates
+    every annotation string each call: most of loading a run's files was this)."""
+    hints = _HINTS.get(cls)
+    if hints is None:
+        hints = _HINTS[cls] = typing.get_type_hints(cls)
+    return hints
+
+
 def build(cls: type[T], doc: Doc, path: PathKey = ()) -> T:
     """Build the frozen dataclass ``cls`` from the mapping at ``path`` of ``doc``."""
     data = doc.get(path, None)
@@ -134,7 +146,7 @@ def build(cls: type[T], doc: Doc, path: PathKey = ()) -> T:
         data = {}
     if not isinstance(data, dict):
         raise doc.error(path, f"expected a mapping, got {_short(data)}")
-    hints = typing.get_type_hints(cls)
+    hints = _type_hints(cls)
     # Fields marked {"internal": True} are filled by the loader (e.g. the file name), never by YAML.
     fields = {
         f.name: f

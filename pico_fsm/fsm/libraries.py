@@ -15,12 +15,13 @@ write it qualified, ``walk.stop``.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
 import importlib.metadata
 import importlib.util
 import sys
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -45,7 +46,7 @@ def load_library(ref: str | Library, base_dir: Path = Path()) -> Library:
         raise LibraryError(f"a library is a module path or a .py file, got {ref!r}")
     if ref.endswith(".py") or "/" in ref or "\\" in ref:
         return _library_of(_import_file(base_dir / ref, ref), ref)
-    points = {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
+    points = _entry_points(tuple(sys.path))
     if ref in points:
         try:
             obj = points[ref].load()
@@ -66,6 +67,13 @@ def load_library(ref: str | Library, base_dir: Path = Path()) -> Library:
     except Exception as exc:
         raise LibraryError(f"library '{ref}' failed to import: {_one_line(exc)}") from None
     return _library_of(module, ref)
+
+
+@functools.lru_cache(maxsize=8)
+def _entry_points(path: tuple[str, ...]) -> dict[str, importlib.metadata.EntryPoint]:
+    """The group's entry points by name, looked up once per ``sys.path`` (the lookup reads
+    every installed distribution's metadata: most of loading a machine was this)."""
+    return {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
 
 
 def _import_file(path: Path, ref: str) -> ModuleType:
@@ -103,7 +111,23 @@ def _one_line(exc: BaseException) -> str:
 
 
 class LookupProblem(Exception):
-    """A name that is unknown or ambiguous in a catalog (the caller adds file:line:col)."""
+    """A name that is unknown or ambiguous in a catalog (the caller adds file:line:col).
+
+    The message may be given as a function, composed when the message is read: a caller that
+    only asks whether a name resolves (the loader tries every kind for a ``defaults:`` name)
+    pays for no did-you-mean search."""
+
+    def __init__(self, message: str | Callable[[], str]) -> None:
+        super().__init__()
+        self._message = message
+
+    def __str__(self) -> str:
+        if not isinstance(self._message, str):
+            self._message = self._message()
+        return self._message
+
+    def __repr__(self) -> str:
+        return f"LookupProblem({str(self)!r})"
 
 
 @dataclass(frozen=True)
@@ -143,8 +167,9 @@ class Catalog:
         else:
             found = [e for lib in self.libraries if (e := lib.lookup(kind, name)) is not None]
         if not found:
-            known = self.known(kind)
-            raise LookupProblem(f"unknown {kind} '{name}'{did_you_mean(name, known)}")
+            raise LookupProblem(
+                lambda: f"unknown {kind} '{name}'{did_you_mean(name, self.known(kind))}"
+            )
         if len(found) > 1:
             options = " or ".join(f"'{e.qualified}'" for e in found)
             raise LookupProblem(f"{kind} '{name}' is in several libraries: write {options}")
