@@ -29,7 +29,10 @@ defaults:
   measure_width: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
   # Where the corridor ended: the crossing's depth ahead (±ahead_half_deg), taken within
   # depth_min..depth_max corridor widths; default_width_m until a width is known.
-  mark_entry: {ahead_half_deg: 5.0, depth_min: 0.5, depth_max: 1.3}
+  # the crossing's depth seen from the corridor's end: up to depth_max × the corridor width, or
+  # up to wide_depth_max where a flat far wall spans wide_span × it to both sides (wide arms)
+  mark_entry:
+    {ahead_half_deg: 5.0, depth_min: 0.5, depth_max: 1.3, wide_depth_max: 2.4, wide_span: 1.5, flat_tolerance_m: 0.08}
   away_from_crossing: {default_width_m: 1.0}
   crossing_unresolved: {default_width_m: 1.0}
   past_corridor_end: {default_width_m: 1.0}

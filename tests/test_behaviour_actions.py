@@ -143,3 +143,31 @@ def test_choose_direction_prefers_the_opening_onto_open_space() -> None:
     pico = Pico(situation=T_CROSSING, mapper=Mapper("right_first"), percept=percept)
     a.choose_direction(pico, strategy="right_first", prefer_open_space=False)
     assert pico.memory.turn_choice == "right"
+
+
+# -- mark_entry: the crossing's depth -----------------------------------------------------------
+
+
+def _corridor_end(ahead: list[tuple[float, float, float, float]]) -> Pico:
+    """PICO at the end of a 0.7 m corridor along x (its walls end at x = 0), facing +x."""
+    stem = [(-3.0, 0.35, 0.0, 0.35), (-3.0, -0.35, 0.0, -0.35)]
+    pico = Pico(percept=percept_at([*stem, *ahead], -0.05, 0.0, 0.0))
+    pico.memory.corridor_width_m = 0.7
+    return pico
+
+
+def test_mark_entry_takes_a_wide_t_crossings_far_wall_as_its_depth() -> None:
+    # Side arms 1.4 m wide, twice the corridor: the far wall at 1.4 m runs on flat both ways.
+    t_wide = [(1.4, -4.0, 1.4, 4.0), (0.0, 0.35, 0.0, 4.0), (0.0, -0.35, 0.0, -4.0)]
+    pico = _corridor_end(t_wide)
+    a.mark_entry(pico)
+    assert pico.memory.crossing_depth_m == pytest.approx(1.45, abs=0.03)
+
+
+def test_mark_entry_ignores_an_arm_ahead_that_ends_in_a_wall() -> None:
+    # The corridor goes on 1.4 m past a side opening and ends: as far ahead as the wide T's wall,
+    # but between its own side walls, so no crossing depth (the corridor's width scales).
+    dead_arm = [(0.7, 0.35, 1.4, 0.35), (0.0, -0.35, 1.4, -0.35), (1.4, -0.35, 1.4, 0.35)]
+    pico = _corridor_end(dead_arm)
+    a.mark_entry(pico)
+    assert pico.memory.crossing_depth_m is None

@@ -243,7 +243,13 @@ def mark_crossing(pico: Pico) -> None:
 
 @library.action("mark_entry")
 def mark_entry(
-    pico: Pico, ahead_half_deg: float = 5.0, depth_min: float = 0.5, depth_max: float = 1.3
+    pico: Pico,
+    ahead_half_deg: float = 5.0,
+    depth_min: float = 0.5,
+    depth_max: float = 1.3,
+    wide_depth_max: float = 2.4,
+    wide_span: float = 1.5,
+    flat_tolerance_m: float = 0.08,
 ) -> None:
     """Store where and when PICO left the corridor for a crossing (``crossing_unresolved`` and
     the room's entry mouth read it), and the crossing's depth: the wall straight ahead
@@ -251,14 +257,45 @@ def mark_entry(
     wide. Within ``depth_min``–``depth_max`` × the corridor width it scales the crossing
     patterns until PICO is between walls again (``Memory.pattern_width_m``); else the
     corridor's width does (nothing near ahead; or a wall farther on: the end of an arm that
-    goes on ahead, which must not make the crossing look deeper than it is)."""
+    goes on ahead, which must not make the crossing look deeper than it is).
+
+    Up to ``wide_depth_max`` × the width, the wall ahead is a crossing's far wall too when it
+    runs on flat (within ``flat_tolerance_m``) for ``wide_span`` × the corridor width to either
+    side of PICO's axis: side arms wider than the corridor PICO came by (an arm going on
+    ahead ends in a wall only as wide as itself, between its own side walls)."""
     pico.memory.entry_xy = _odometry(pico)[0]
     pico.memory.entry_t = pico.t
     pico.memory.crossing_depth_m = None
     width = pico.memory.corridor_width_m
     ahead = nearest_in(pico, -ahead_half_deg, ahead_half_deg)
-    if width and ahead is not None and depth_min * width <= ahead[1] <= depth_max * width:
-        pico.memory.crossing_depth_m = ahead[1]
+    if not width or ahead is None or ahead[1] < depth_min * width:
+        return
+    depth = ahead[1]
+    if depth <= depth_max * width or (
+        depth <= wide_depth_max * width
+        and _flat_wall_spans(pico, depth, wide_span * width, flat_tolerance_m)
+    ):
+        pico.memory.crossing_depth_m = depth
+
+
+def _flat_wall_spans(pico: Pico, depth_m: float, half_span_m: float, tolerance_m: float) -> bool:
+    """Whether the laser sees a wall across PICO's axis at ``depth_m`` ahead reaching at least
+    ``half_span_m`` to the left and to the right, with nothing in front of it beyond half its
+    depth (nearer than that: the ends of the corridor's own walls, beside PICO)."""
+    p = pico.percept
+    if p is None or not len(p.angles):
+        return False
+    ranges = np.asarray(p.ranges, dtype=float)
+    usable = np.isfinite(ranges) & (ranges > 0)
+    along = np.where(usable, ranges * np.cos(p.angles), np.inf)
+    lateral = ranges * np.sin(p.angles)
+    for side in (1.0, -1.0):
+        beams = (side * lateral > 0) & (side * lateral <= half_span_m) & (along > depth_m / 2)
+        if not beams.any() or np.any(np.abs(along[beams] - depth_m) > tolerance_m):
+            return False
+        if (side * lateral[beams]).max() < 0.9 * half_span_m:
+            return False
+    return True
 
 
 @library.action("forget_crossing_depth")
