@@ -15,6 +15,7 @@ from pico_fsm.behaviour.geometry import (
     corridor_state,
     minima_in,
     near_minima,
+    scan_points,
 )
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
@@ -282,13 +283,7 @@ def _flat_wall_spans(pico: Pico, depth_m: float, half_span_m: float, tolerance_m
     """Whether the laser sees a wall across PICO's axis at ``depth_m`` ahead reaching at least
     ``half_span_m`` to the left and to the right, with nothing in front of it beyond half its
     depth (nearer than that: the ends of the corridor's own walls, beside PICO)."""
-    p = pico.percept
-    if p is None or not len(p.angles):
-        return False
-    ranges = np.asarray(p.ranges, dtype=float)
-    usable = np.isfinite(ranges) & (ranges > 0)
-    along = np.where(usable, ranges * np.cos(p.angles), np.inf)
-    lateral = ranges * np.sin(p.angles)
+    along, lateral = scan_points(pico.percept)
     for side in (1.0, -1.0):
         beams = (side * lateral > 0) & (side * lateral <= half_span_m) & (along > depth_m / 2)
         if not beams.any() or np.any(np.abs(along[beams] - depth_m) > tolerance_m):

@@ -31,6 +31,7 @@ from pico_fsm.behaviour.geometry import (
     one_wall_state,
     pair_state,
     percept_safety_ranges,
+    scan_points,
     sector,
     wall_feet,
     wall_pair,
@@ -533,15 +534,7 @@ def back_off(
 def _behind_blocked(pico: Pico, reach_m: float) -> bool:
     """Whether a seen point lies in the lane PICO would back into: ``reach_m`` to either side
     of its centre line and up to ``reach_m`` behind its centre."""
-    p = pico.percept
-    if p is None or not len(p.angles):
-        return False
-    ranges = np.asarray(p.ranges, dtype=float)
-    usable = np.isfinite(ranges) & (ranges > 0)
-    if p.valid is not None and len(p.valid) == len(p.angles):
-        usable &= np.asarray(p.valid)
-    along = ranges[usable] * np.cos(p.angles[usable])
-    lateral = ranges[usable] * np.sin(p.angles[usable])
+    along, lateral = scan_points(pico.percept)
     return bool(np.any((along < 0) & (along > -reach_m) & (np.abs(lateral) < reach_m)))
 
 

@@ -32,6 +32,19 @@ def wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
+def scan_points(percept: Percept | None) -> tuple[np.ndarray, np.ndarray]:
+    """The usable averaged ranges as points in PICO's frame: (along its heading, to its left), m
+    (finite, positive and not masked as invalid beams)."""
+    if percept is None or not len(percept.angles):
+        return np.empty(0), np.empty(0)
+    ranges = np.asarray(percept.ranges, dtype=float)
+    usable = np.isfinite(ranges) & (ranges > 0)
+    if percept.valid is not None and len(percept.valid) == len(percept.angles):
+        usable &= np.asarray(percept.valid)
+    r, a = ranges[usable], np.asarray(percept.angles)[usable]
+    return r * np.cos(a), r * np.sin(a)
+
+
 def near_minima(minima: Iterable[Extremum], max_distance_m: float) -> tuple[Extremum, ...]:
     """The minima the Drive Safe node considers: finite and closer than ``max_distance_m``.
 
