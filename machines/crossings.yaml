@@ -157,12 +157,18 @@ patterns:
       - free: [-12, 12]
       - free: [70, 110]
       - blocked: [-110, -70]
-    centre:  # the far corner of the left opening has swung round to 45°
-      - {minimum: [41, 65], distance: [0.5, 1.0]}
-    # or its near corner is about to leave the usable view (±130°: the body beams are masked),
-    # 0.1 w before the centre — an opening into an open room has no far corner
+    # The far corner of the left opening has swung round to 45°. The smoothing window (~20° at
+    # that range) drags a corner's minimum ~5° towards the wall behind it, so it reads 46° about
+    # when it truly is at 41°: from 41° on the centre came ~0.1 m early and PICO left the turn
+    # 0.1 m off the new path's middle (beside its corner post: Safety, phantom crossings).
+    centre:
+      - {minimum: [46, 65], distance: [0.5, 1.0]}
+    # or its near corner is about to leave the usable view (±130°: the body beams are masked;
+    # minima lie within edge_margin_deg of it, ≤ 128°) — an opening into an open room has no
+    # far corner. Not nearer than 0.62 w: on the axis the near corner at 128° lies at 0.6 w,
+    # ~0.1 m before the centre; 0.62 w keeps it for PICO nearer the far side (a room's mouth).
     centre_or:
-      - {minimum: [127, 130], distance: [0.55, 0.8]}
+      - {minimum: [127, 130], distance: [0.62, 0.8]}
     turn_complete:
       left:   # both corners of the way ahead-and-back now at ±45° (a T seen from its stem)
         - {minimum: [33, 57], distance: [0.5, 1.0]}
@@ -179,10 +185,10 @@ patterns:
       - free: [-12, 12]
       - blocked: [70, 110]
       - free: [-110, -70]
-    centre:
-      - {minimum: [-65, -41], distance: [0.5, 1.0]}
+    centre:  # (see left_straight)
+      - {minimum: [-65, -46], distance: [0.5, 1.0]}
     centre_or:
-      - {minimum: [-130, -127], distance: [0.55, 0.8]}
+      - {minimum: [-130, -127], distance: [0.62, 0.8]}
     turn_complete:
       right:
         - {minimum: [33, 57], distance: [0.5, 1.0]}
@@ -199,9 +205,9 @@ patterns:
       - free: [-12, 12]
       - free: [70, 110]
       - free: [-110, -70]
-    centre:  # both far corners at 45°
-      - {minimum: [41, 65], distance: [0.5, 1.0]}
-      - {minimum: [-65, -41], distance: [0.5, 1.0]}
+    centre:  # both far corners at 45° (read ~5° wider: see left_straight)
+      - {minimum: [46, 65], distance: [0.5, 1.0]}
+      - {minimum: [-65, -46], distance: [0.5, 1.0]}
     turn_complete:
       # The view after any turn looks like the view before it: the turn_complete condition
       # only accepts these once odometry says most of the turn is done.

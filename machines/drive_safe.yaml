@@ -28,8 +28,12 @@ defaults:
   exit_crossing: {foot_span_deg: 10.0}
   measure_width: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
   # Where the corridor ended: the crossing's depth ahead (±ahead_half_deg), taken within
-  # depth_min..depth_max corridor widths; default_width_m until a width is known.
-  mark_entry: {ahead_half_deg: 5.0, depth_min: 0.5, depth_max: 1.3}
+  # depth_min..depth_max corridor widths; default_width_m until a width is known. Enter
+  # Crossing begins up to ~0.15 m before the corridor's end, so the far wall of an arm as wide
+  # as the corridor reads 1.1-1.2 widths away: scaled by that, the centre came ~0.1 m early and
+  # PICO left the turn beside the corner post (Safety, then lost in the crossing under noise).
+  # Only a crossing narrower than the corridor scales the patterns (depth_max 1.0).
+  mark_entry: {ahead_half_deg: 5.0, depth_min: 0.5, depth_max: 1.0}
   away_from_crossing: {default_width_m: 1.0}
   crossing_unresolved: {default_width_m: 1.0}
   past_corridor_end: {default_width_m: 1.0}

@@ -246,7 +246,7 @@ def mark_crossing(pico: Pico) -> None:
 
 @library.action("mark_entry")
 def mark_entry(
-    pico: Pico, ahead_half_deg: float = 5.0, depth_min: float = 0.5, depth_max: float = 1.3
+    pico: Pico, ahead_half_deg: float = 5.0, depth_min: float = 0.5, depth_max: float = 1.0
 ) -> None:
     """Store where and when PICO left the corridor for a crossing (``crossing_unresolved`` and
     the room's entry mouth read it), and the crossing's depth: the wall straight ahead
