@@ -247,7 +247,8 @@ def mark_entry(
     pico: Pico,
     ahead_half_deg: float = 5.0,
     depth_min: float = 0.5,
-    depth_max: float = 1.3,
+    depth_max: float = 1.0,
+    wide_depth_min: float = 1.5,
     wide_depth_max: float = 2.4,
     wide_span: float = 1.5,
     flat_tolerance_m: float = 0.08,
@@ -260,10 +261,11 @@ def mark_entry(
     corridor's width does (nothing near ahead; or a wall farther on: the end of an arm that
     goes on ahead, which must not make the crossing look deeper than it is).
 
-    Up to ``wide_depth_max`` × the width, the wall ahead is a crossing's far wall too when it
-    runs on flat (within ``flat_tolerance_m``) for ``wide_span`` × the corridor width to either
-    side of PICO's axis: side arms wider than the corridor PICO came by (an arm going on
-    ahead ends in a wall only as wide as itself, between its own side walls)."""
+    From ``wide_depth_min`` to ``wide_depth_max`` × the width, the wall ahead is a crossing's
+    far wall too when it runs on flat (within ``flat_tolerance_m``) for ``wide_span`` × the
+    corridor width to either side of PICO's axis: side arms much wider than the corridor PICO
+    came by (an arm going on ahead ends in a wall only as wide as itself, between its own side
+    walls)."""
     pico.memory.entry_xy = _odometry(pico)[0]
     pico.memory.entry_t = pico.t
     pico.memory.crossing_depth_m = None
@@ -273,7 +275,7 @@ def mark_entry(
         return
     depth = ahead[1]
     if depth <= depth_max * width or (
-        depth <= wide_depth_max * width
+        wide_depth_min * width <= depth <= wide_depth_max * width
         and _flat_wall_spans(pico, depth, wide_span * width, flat_tolerance_m)
     ):
         pico.memory.crossing_depth_m = depth
