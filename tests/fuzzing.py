@@ -352,18 +352,30 @@ class Hang(BaseException):
     """The input took longer than its time limit."""
 
 
-@contextlib.contextmanager
-def time_limit(seconds: float) -> Iterator[None]:
-    def on_alarm(signum: int, frame: Any) -> None:
-        raise Hang(f"more than {seconds:g} s")
+WALL_BACKSTOP = 10.0  # × the CPU budget: a wait that burns no CPU is a hang too
 
-    old = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+
+@contextlib.contextmanager
+def time_limit(seconds: float, wall_factor: float = WALL_BACKSTOP) -> Iterator[None]:
+    """A hang is more than ``seconds`` of this process's CPU time (ITIMER_PROF: the same verdict
+    on an idle machine and on one loaded by other work), or ``wall_factor`` × that of wall
+    time."""
+
+    def on_limit(signum: int, frame: Any) -> None:
+        what = "CPU" if signum == signal.SIGPROF else "wall-clock"
+        raise Hang(f"more than {seconds:g} s of {what} time")
+
+    old_prof = signal.signal(signal.SIGPROF, on_limit)
+    old_alarm = signal.signal(signal.SIGALRM, on_limit)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    signal.setitimer(signal.ITIMER_REAL, wall_factor * seconds)
     try:
         yield
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+        signal.signal(signal.SIGPROF, old_prof)
+        signal.signal(signal.SIGALRM, old_alarm)
 
 
 @contextlib.contextmanager

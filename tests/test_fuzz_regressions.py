@@ -4,11 +4,12 @@ regression tests: each is rejected with one located line, or accepted and then r
 from __future__ import annotations
 
 import re
+import time
 from pathlib import Path
 
 import pytest
 
-from tests.fuzzing import Workspace, judge, workspace
+from tests.fuzzing import Hang, Workspace, judge, time_limit, workspace
 
 
 @pytest.fixture(scope="module")
@@ -221,3 +222,15 @@ def test_undecodable_scenario_is_located(ws: Workspace) -> None:
     finally:
         ws.restore()
     assert verdict.ok and ":2:" in verdict.detail and "not UTF-8" in verdict.detail
+
+
+def test_a_hang_is_cpu_time_so_a_loaded_machine_does_not_make_one() -> None:
+    # Half a second of sleep burns no CPU: within a 0.3 s CPU budget (its wall backstop is 3 s).
+    with time_limit(0.3):
+        time.sleep(0.5)
+    with pytest.raises(Hang, match="CPU"), time_limit(0.1, wall_factor=1000.0):
+        while True:
+            pass
+    # A wait that burns nothing is caught too, by the wall-clock backstop.
+    with pytest.raises(Hang, match="wall-clock"), time_limit(0.02):
+        time.sleep(2.0)
