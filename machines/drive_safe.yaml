@@ -152,6 +152,42 @@ states:
     controller: straight_ahead
     params: {speed_mps: 0.2, axis_gain: 2.0, max_angular_rps: 0.8}
 
+  # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
+  # crossing centre where choose_direction could read a sign: PICO looks round once it is in
+  # one, and a sign in view there says which way to leave (pico_fsm/behaviour/signs.py): go to
+  # the lane in front of it, turn the way it points, drive on into the corridor (the Mapper
+  # records the mouth as any other, so a misleading sign is recovered from like a dead end).
+  - name: RoomLook
+    description: In a room with the camera on — turn once round on the spot, looking for a sign.
+    drive: 1
+    controller: look_round
+    params: {angular_speed_rps: 0.6, side: right}
+    on_enter: [mark_looked_round]
+
+  - name: ToSign
+    description: A sign seen from the room — drive to the lane in front of it ...
+    drive: 1
+    controller: to_sign_goal
+    params:
+      speed_mps: 0.2
+      gain: 2.0
+      max_angular_rps: 0.8
+      turn_first_deg: 30.0     # farther off ahead than this: turn on the spot first
+      slow_within_m: 0.3
+      min_speed_mps: 0.03
+
+  - name: SignTurn
+    description: ... turn the way the sign points ...
+    drive: 1
+    controller: turn_to_sign_way
+    params: {gain: 2.0, max_angular_rps: 0.8, min_angular_rps: 0.15}
+
+  - name: SignLane
+    description: ... and drive on along the maze axis until a corridor's wall pair (its mouth).
+    drive: 1
+    controller: straight_ahead
+    params: {speed_mps: 0.2, axis_gain: 2.0, max_angular_rps: 0.8}
+
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
     drive: 1
@@ -165,7 +201,7 @@ states:
 
 transitions:
   - name: ToSafety
-    source: [Normal, EnterCrossing, ExitCrossing, Room, CrossRoom]
+    source: [Normal, EnterCrossing, ExitCrossing, Room, CrossRoom, ToSign, SignLane]
     dest: Safety
     conditions:
       - name: wall_too_close
@@ -244,6 +280,16 @@ transitions:
       - {name: situation_is, params: {pattern: room}}
       - {name: past_corridor_end, params: {widths: 0.3, min_distance_m: 0.25}}
     before: [forget_room_track]
+  # With the camera on, look round for a sign before that (a room's sign beside its mouth is
+  # seen from its middle, not from the corridor's end); no sign: Room all the same.
+  - name: LookInRoom
+    source: EnterCrossing
+    dest: RoomLook
+    conditions:
+      - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
+      - name: crossing_unresolved
+        params: {widths: 0.9, min_distance_m: 0.7, max_time_s: 15.0}
+    before: [forget_room_track, enter_room]
   - name: InRoom
     source: EnterCrossing
     dest: Room
@@ -256,6 +302,70 @@ transitions:
     source: EnterCrossing
     dest: Room
     conditions: [returning_to_room]
+    before: [forget_room_track]
+
+  # Signs in rooms (the states above). Looking round once per place (min_apart_m from the
+  # last look), with the camera on; a sign in view in the room, or while looking, decides.
+  - name: SignInRoom
+    source: [Room, RoomLook]
+    dest: ToSign
+    conditions:
+      - name: room_sign
+        # follow_signs: false ignores signs in rooms. The sign seen within recent_s, at most
+        # max_distance_m away, pointing within axis_tolerance_deg of a maze axis, on a
+        # corridor's wall (opposite_widths out from its face not seen free). The goal: the
+        # lane's point nearest PICO, at most approach_widths corridor widths before the sign's;
+        # the way to it and along the lane to the sign seen free by the laser, half_width_m either side,
+        # and the lane's middle lane_widths corridor widths past it, margin_m short of any wall
+        # (default_width_m until a corridor width is known).
+        params: &room_sign
+          {follow_signs: true, max_distance_m: 3.5, recent_s: 1.0, lane_widths: 0.5, approach_widths: 0.5,
+           opposite_widths: 1.3, half_width_m: 0.2,
+           margin_m: 0.05, axis_tolerance_deg: 30.0, default_width_m: 1.0}
+    before:
+      - name: aim_at_sign
+        params:
+          {max_distance_m: 3.5, recent_s: 1.0, lane_widths: 0.5, approach_widths: 0.5,
+           opposite_widths: 1.3, half_width_m: 0.2, margin_m: 0.05,
+           axis_tolerance_deg: 30.0, default_width_m: 1.0}
+  - name: LookRound
+    source: Room
+    dest: RoomLook
+    conditions:
+      - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
+  - name: LookedRound  # a full turn at angular_speed_rps: 2π / 0.6 rad/s
+    source: RoomLook
+    dest: Room
+    conditions:
+      - {name: time_in_state_over, params: {seconds: 10.5}}
+  - name: AtSignGoal
+    source: ToSign
+    dest: SignTurn
+    conditions:
+      - {name: at_sign_goal, params: {reach_m: 0.08}}
+  - name: SignGoalLost  # not there in this long (Safety's detours): follow the wall again
+    source: [ToSign, SignTurn, SignLane]
+    dest: Room
+    conditions:
+      - {name: time_in_state_over, params: {seconds: 20.0}}
+    before: [forget_room_track]
+  - name: FacingSignWay
+    source: SignTurn
+    dest: SignLane
+    conditions:
+      - {name: facing_sign_way, params: {tolerance_deg: 3.0}}
+  - name: SignMouth
+    source: SignLane
+    dest: Normal
+    conditions:
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
+    before: [leave_room, measure_width, forget_crossing_depth]
+  - name: SignLaneBlocked
+    source: SignLane
+    dest: Room
+    conditions:
+      - {name: wall_ahead, params: {distance_m: 0.35, half_deg: 20.0}}
     before: [forget_room_track]
 
   - name: Circling

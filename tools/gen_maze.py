@@ -275,6 +275,17 @@ def _open_ways(grid: Any, cell: tuple[int, int], back: tuple[int, int]) -> list[
     return [d for d in SIDES if d != back and not _blocked(grid, *cell, *d)]
 
 
+def _face_sign(
+    cell: tuple[int, int], side: tuple[int, int], way: tuple[int, int], size_m: float
+) -> dict[str, Any]:
+    """The ``signs:`` entry of a sign on the ``side`` wall of ``cell`` pointing ``way``."""
+    wx, wy = _world(side)
+    nx, ny = -wx, -wy  # the wall's inner face looks back into the cell
+    right = (-ny, nx)
+    points = "right" if _world(way) == right else "left"
+    return {"cell": [cell[0], cell[1]], "wall": SIDES[side], "points": points, "size_m": size_m}
+
+
 def _sign_for(
     grid: Any,
     path: list[tuple[int, int]],
@@ -307,11 +318,86 @@ def _sign_for(
             continue
         if taken is not None:
             taken.add(((r, c), side))
-        wx, wy = _world(side)
-        nx, ny = -wx, -wy  # the wall's inner face looks back into the cell
-        right = (-ny, nx)
-        points = "right" if _world(way) == right else "left"
-        return {"cell": [r, c], "wall": SIDES[side], "points": points, "size_m": size_m}
+        return _face_sign((r, c), side, way, size_m)
+    return None
+
+
+def open_areas(grid: Any) -> dict[tuple[int, int], int]:
+    """The cells of open areas (rooms of a grid maze: every cell of a 2 x 2 block with no wall
+    inside it), each with the number of its area (connected through open sides)."""
+    from pico_fsm.sim.textgrid import _blocked
+
+    cells: set[tuple[int, int]] = set()
+    for r in range(grid.rows - 1):
+        for c in range(grid.cols - 1):
+            inner = (
+                _blocked(grid, r, c, 0, 1),
+                _blocked(grid, r + 1, c, 0, 1),
+                _blocked(grid, r, c, 1, 0),
+                _blocked(grid, r, c + 1, 1, 0),
+            )
+            if not any(inner):
+                cells |= {(r, c), (r, c + 1), (r + 1, c), (r + 1, c + 1)}
+    area: dict[tuple[int, int], int] = {}
+    for first in sorted(cells):
+        if first in area:
+            continue
+        n, todo = len(set(area.values())), [first]
+        area[first] = n
+        while todo:
+            r, c = todo.pop()
+            for dr, dc in SIDES:
+                nxt = (r + dr, c + dc)
+                if nxt in cells and nxt not in area and not _blocked(grid, r, c, dr, dc):
+                    area[nxt] = n
+                    todo.append(nxt)
+    return area
+
+
+def _mouths(
+    grid: Any, area: dict[tuple[int, int], int], n: int
+) -> list[tuple[tuple[int, int], tuple[int, int]]]:
+    """The mouths of open area ``n``: (its cell, the step) to a cell of the grid outside it."""
+    from pico_fsm.sim.textgrid import _blocked
+
+    return [
+        (cell, d)
+        for cell, k in sorted(area.items())
+        if k == n
+        for d in SIDES
+        if not _blocked(grid, *cell, *d)
+        and (cell[0] + d[0], cell[1] + d[1]) not in area
+        and 0 <= cell[0] + d[0] < grid.rows
+        and 0 <= cell[1] + d[1] < grid.cols
+    ]
+
+
+def _mouth_sign(
+    grid: Any,
+    area: dict[tuple[int, int], int],
+    mouth: tuple[tuple[int, int], tuple[int, int]],
+    size_m: float,
+    taken: set[tuple[tuple[int, int], tuple[int, int]]],
+) -> dict[str, Any] | None:
+    """A sign beside a room's mouth: on a side wall of the corridor cell just outside it,
+    pointing out along the corridor — the face that looks towards the room's middle first
+    (the one PICO sees from inside the room). None: that cell has no side wall, or a sign on
+    one already (a crossing's)."""
+    from pico_fsm.sim.textgrid import _blocked
+
+    cell, step = mouth
+    out = (cell[0] + step[0], cell[1] + step[1])
+    room = [c for c, k in area.items() if k == area[cell]]
+    mid = (sum(c[0] for c in room) / len(room), sum(c[1] for c in room) / len(room))
+    sides = [(step[1], -step[0]), (-step[1], step[0])]
+    # The face looking towards the room's middle: its wall lies on the far side of ``out``.
+    sides.sort(key=lambda d: d[0] * (mid[0] - out[0]) + d[1] * (mid[1] - out[1]))
+    if any((out, side) in taken for side in sides):
+        return None  # the crossing's own sign stands there already
+    for side in sides:
+        if _blocked(grid, *out, *side) and (out, side) not in taken:
+            taken.add((out, side))
+            return _face_sign(out, side, step, size_m)
     return None
 
 
@@ -327,24 +413,49 @@ def place_signs(
     Every crossing on the shortest way (a cell with two or more ways on besides the way in)
     gets, with probability ``fraction``, a sign pointing along the way out; with probability
     ``misleading`` that sign points into another way instead (a dead end or a detour). A
-    crossing without a wall to carry its sign (see :func:`_sign_for`) gets none."""
+    crossing without a wall to carry its sign (see :func:`_sign_for`) gets none.
+
+    An open area (:func:`open_areas`) may be one PICO crosses as a room, with no crossing
+    centre where such a sign is read: where the way out leaves an open area, a second sign is
+    beside that mouth (:func:`_mouth_sign`, with probability ``fraction``), pointing out of the
+    room; a misleading one (probability ``misleading``) is beside another mouth (not the one the
+    way came in by), pointing into it. A room left through the maze's exit gets none (PICO sees
+    the open space). The mouths draw from their own generator: the crossings' signs are those of
+    a maze without open areas."""
     from pico_fsm.sim.textgrid import parse_grid
 
     grid = parse_grid(drawing)
     path = solution_path(grid)
+    area = open_areas(grid)
     rng = np.random.default_rng(seed)
+    mouth_rng = np.random.default_rng([seed, 1])
     signs = []
     taken: set[tuple[tuple[int, int], tuple[int, int]]] = set()  # one sign per wall face
+    entry: tuple[tuple[int, int], tuple[int, int]] | None = None  # the room's mouth came in by
     for i in range(1, len(path) - 1):
         cell, before, after = path[i], path[i - 1], path[i + 1]
         back = (before[0] - cell[0], before[1] - cell[1])
-        ways = _open_ways(grid, cell, back)
-        if len(ways) < 2 or rng.uniform() >= fraction:
-            continue
         way = (after[0] - cell[0], after[1] - cell[1])
-        if rng.uniform() < misleading:
-            way = [w for w in ways if w != way][int(rng.integers(len(ways) - 1))]
-        sign = _sign_for(grid, path, i, way, size_m, taken)
+        ways = _open_ways(grid, cell, back)
+        if len(ways) >= 2 and rng.uniform() < fraction:
+            if rng.uniform() < misleading:
+                way = [w for w in ways if w != way][int(rng.integers(len(ways) - 1))]
+            sign = _sign_for(grid, path, i, way, size_m, taken)
+            if sign is not None:
+                signs.append(sign)
+        if cell not in area:
+            continue
+        if before not in area:
+            entry = (cell, back)
+        inside = 0 <= after[0] < grid.rows and 0 <= after[1] < grid.cols
+        if after in area or not inside or mouth_rng.uniform() >= fraction:
+            continue
+        mouth = (cell, (after[0] - cell[0], after[1] - cell[1]))
+        if mouth_rng.uniform() < misleading:
+            others = [m for m in _mouths(grid, area, area[cell]) if m not in (mouth, entry)]
+            if others:
+                mouth = others[int(mouth_rng.integers(len(others)))]
+        sign = _mouth_sign(grid, area, mouth, size_m, taken)
         if sign is not None:
             signs.append(sign)
     return signs

@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-from pico_fsm.behaviour import actions, conditions, controllers  # noqa: F401  (they register)
+from pico_fsm.behaviour import actions, conditions, controllers, signs  # noqa: F401  (they register)
 from pico_fsm.behaviour.registry import DRIVE, DRIVE_VALUES, library
 
 __all__ = ["DRIVE", "DRIVE_VALUES", "library"]

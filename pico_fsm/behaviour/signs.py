@@ -15,11 +15,15 @@ the crossing as ever, so a misleading sign into a dead end is recovered from lik
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
 
 from pico_fsm.behaviour.geometry import wrap_angle
 from pico_fsm.behaviour.model import Pico
-from pico_fsm.messages import ConfirmedSign
+from pico_fsm.behaviour.registry import library
+from pico_fsm.messages import STOP, ConfirmedSign, Percept, Twist
 
 QUARTERS = {0: "ahead", 1: "left", -1: "right", 2: "back", -2: "back"}
 
@@ -88,3 +92,290 @@ def mark_used(pico: Pico, sign: ConfirmedSign, way: str, choice: str) -> dict[st
     }
     pico.memory.signs_decided.append(entry)
     return entry
+
+
+# --- signs in rooms ------------------------------------------------------------------------------
+#
+# In a room (Drive Safe's Room: an open area, no crossing centre) PICO decides which mouth to
+# take. A confirmed sign on a corridor's wall (a wall across from it about a corridor width
+# away, not the open room) says there: the lane in front of me, the way I point. The lane is the
+# line half a corridor width out from the sign's face, along the way it points; PICO drives to
+# the point of that lane nearest to it, but not past the sign and at most ``approach_widths``
+# corridor widths before it (the sign's own point for a sign on a far wall, the mouth for a sign
+# beside a mouth, straight across the room), turns the way the sign points and drives on along
+# the lane into the corridor (Normal, where the Mapper records the mouth as any other). The sign must be in view now, near, and the way to the lane and one
+# lane past the sign must be free space the laser sees.
+
+
+@dataclass(frozen=True)
+class RoomSign:
+    """Where a sign seen from a room sends PICO: drive to ``goal_xy``, then go ``way_rad``."""
+
+    sign: ConfirmedSign
+    goal_xy: tuple[float, float]  # odometry, m
+    way_rad: float  # odometry yaw, on a maze axis when the heading reference is known
+
+
+def _snap_way(direction: float, drift: float | None, axis_tolerance_deg: float) -> float | None:
+    """``direction`` on the nearest maze axis (odometry frame, drift-corrected), None when it
+    is more than ``axis_tolerance_deg`` off every axis."""
+    d = drift or 0.0
+    quarter = math.pi / 2
+    axis = quarter * round((direction - d) / quarter)
+    if abs(wrap_angle(direction - d - axis)) > math.radians(axis_tolerance_deg):
+        return None
+    return wrap_angle(axis + d)
+
+
+def seen_free(
+    percept: Percept,
+    a: tuple[float, float],
+    b: tuple[float, float],
+    half_width_m: float,
+    margin_m: float,
+    step_m: float = 0.1,
+    near_m: float = 0.3,
+) -> bool:
+    """Whether the laser sees the strip from ``a`` to ``b`` (odometry), ``half_width_m`` either
+    side of its middle line, as free: every sample point's beam reads at least ``margin_m``
+    beyond it. Points nearer than ``near_m`` or outside the laser's view are not judged."""
+    pose = percept.odometry
+    angles, ranges = percept.angles, np.asarray(percept.ranges, dtype=float)
+    if not len(angles):
+        return False
+    length = math.dist(a, b)
+    ux, uy = ((b[0] - a[0]) / length, (b[1] - a[1]) / length) if length > 0 else (0.0, 0.0)
+    steps = np.linspace(0.0, length, max(2, int(length / step_m) + 1))
+    offsets = np.array([-half_width_m, 0.0, half_width_m])
+    qx = a[0] + steps[:, None] * ux - offsets[None, :] * uy
+    qy = a[1] + steps[:, None] * uy + offsets[None, :] * ux
+    dx, dy = (qx - pose.x).ravel(), (qy - pose.y).ravel()
+    dist = np.hypot(dx, dy)
+    bearing = np.remainder(np.arctan2(dy, dx) - pose.yaw + math.pi, 2.0 * math.pi) - math.pi
+    judged = (dist >= near_m) & (bearing >= angles[0]) & (bearing <= angles[-1])
+    if not judged.any():
+        return True
+    idx = np.clip(np.searchsorted(angles, bearing[judged]), 0, len(angles) - 1)
+    usable = np.ones(len(angles), dtype=bool)
+    if percept.valid is not None and len(percept.valid) == len(angles):
+        usable = np.asarray(percept.valid, dtype=bool)
+    seen = np.where(usable & ~np.isnan(ranges), ranges, np.inf)[idx]
+    return bool(np.all(seen >= dist[judged] + margin_m))
+
+
+def room_sign_goal(
+    pico: Pico,
+    max_distance_m: float = 3.5,
+    recent_s: float = 1.0,
+    lane_widths: float = 0.5,
+    approach_widths: float = 0.5,
+    opposite_widths: float = 1.3,
+    half_width_m: float = 0.2,
+    margin_m: float = 0.05,
+    axis_tolerance_deg: float = 30.0,
+    default_width_m: float = 1.0,
+) -> RoomSign | None:
+    """The nearest unused confirmed sign seen in the last ``recent_s``, at most
+    ``max_distance_m`` away, pointing within ``axis_tolerance_deg`` of a maze axis, whose lane
+    PICO can reach (see above: the goal at most ``approach_widths`` corridor widths before the
+    sign's point of the lane; the strips to the goal and on along the lane to the sign seen
+    free, ``half_width_m`` either side, and the lane's middle ``lane_widths`` corridor widths
+    past the sign, all ``margin_m`` short of any wall);
+    None: there is none. The corridor width is the remembered one (``default_width_m`` until
+    one is)."""
+    percept = pico.percept
+    if percept is None or percept.signs is None:
+        return None
+    pose = percept.odometry
+    here = (pose.x, pose.y)
+    width = pico.memory.corridor_width_m or default_width_m
+    best: tuple[float, RoomSign] | None = None
+    for sign in percept.signs.confirmed:
+        if sign.direction is None or _key(sign) in pico.memory.signs_used:
+            continue
+        d = math.dist(here, (sign.x, sign.y))
+        if pico.t - sign.last_t > recent_s or d > max_distance_m:
+            continue
+        way = _snap_way(sign.direction, pico.memory.yaw_drift_rad, axis_tolerance_deg)
+        if way is None:
+            continue
+        ax, ay = math.cos(way), math.sin(way)
+        nx, ny = -ay, ax  # the face's normal: the side of the wall PICO is on
+        if (here[0] - sign.x) * nx + (here[1] - sign.y) * ny < 0:
+            nx, ny = -nx, -ny
+        lane = (sign.x + nx * width / 2, sign.y + ny * width / 2)
+        across = (sign.x + nx * opposite_widths * width, sign.y + ny * opposite_widths * width)
+        if seen_free(percept, across, across, 0.0, margin_m):
+            continue  # no wall across from it: a sign on a room's own wall, not a corridor's
+        along = (here[0] - lane[0]) * ax + (here[1] - lane[1]) * ay
+        along = max(-approach_widths * width, min(0.0, along))
+        goal = (lane[0] + along * ax, lane[1] + along * ay)
+        beyond = (lane[0] + lane_widths * width * ax, lane[1] + lane_widths * width * ay)
+        if not (
+            seen_free(percept, here, goal, half_width_m, margin_m)
+            and seen_free(percept, goal, lane, half_width_m, margin_m)
+            and seen_free(percept, lane, beyond, 0.0, margin_m)
+        ):
+            continue
+        if best is None or d < best[0]:
+            best = (d, RoomSign(sign, goal, way))
+    return None if best is None else best[1]
+
+
+@library.condition("room_sign")
+def room_sign(
+    pico: Pico,
+    follow_signs: bool = True,
+    max_distance_m: float = 3.5,
+    recent_s: float = 1.0,
+    lane_widths: float = 0.5,
+    approach_widths: float = 0.5,
+    opposite_widths: float = 1.3,
+    half_width_m: float = 0.2,
+    margin_m: float = 0.05,
+    axis_tolerance_deg: float = 30.0,
+    default_width_m: float = 1.0,
+) -> bool:
+    """In a room, a sign in view says which way to leave it (:func:`room_sign_goal`);
+    ``follow_signs: false`` ignores signs in rooms."""
+    if not follow_signs:
+        return False
+    return (
+        room_sign_goal(
+            pico,
+            max_distance_m,
+            recent_s,
+            lane_widths,
+            approach_widths,
+            opposite_widths,
+            half_width_m,
+            margin_m,
+            axis_tolerance_deg,
+            default_width_m,
+        )
+        is not None
+    )
+
+
+@library.action("aim_at_sign")
+def aim_at_sign(
+    pico: Pico,
+    max_distance_m: float = 3.5,
+    recent_s: float = 1.0,
+    lane_widths: float = 0.5,
+    approach_widths: float = 0.5,
+    opposite_widths: float = 1.3,
+    half_width_m: float = 0.2,
+    margin_m: float = 0.05,
+    axis_tolerance_deg: float = 30.0,
+    default_width_m: float = 1.0,
+) -> None:
+    """Take the sign ``room_sign`` found: remember its goal and way (``to_sign_goal``,
+    ``turn_to_sign_way`` steer by them); it decides nowhere else (the summary's
+    ``signs.decided``, obeyed: PICO goes the way it points)."""
+    found = room_sign_goal(
+        pico,
+        max_distance_m,
+        recent_s,
+        lane_widths,
+        approach_widths,
+        opposite_widths,
+        half_width_m,
+        margin_m,
+        axis_tolerance_deg,
+        default_width_m,
+    )
+    if found is None or pico.percept is None:
+        pico.memory.sign_goal_xy = pico.memory.sign_way_rad = None
+        return
+    pico.memory.sign_goal_xy, pico.memory.sign_way_rad = found.goal_xy, found.way_rad
+    way = relative_way(found.way_rad, pico.percept.odometry.yaw, 45.0) or "ahead"
+    mark_used(pico, found.sign, way, way)
+
+
+def _goal_offset(pico: Pico) -> tuple[float, float] | None:
+    """(distance m, bearing rad) of the sign's goal from PICO, None: no goal."""
+    goal, p = pico.memory.sign_goal_xy, pico.percept
+    if goal is None or p is None:
+        return None
+    pose = p.odometry
+    dx, dy = goal[0] - pose.x, goal[1] - pose.y
+    return math.hypot(dx, dy), wrap_angle(math.atan2(dy, dx) - pose.yaw)
+
+
+@library.condition("at_sign_goal")
+def at_sign_goal(pico: Pico, reach_m: float = 0.08) -> bool:
+    """PICO is within ``reach_m`` of the sign's goal (or has none: nothing to drive to)."""
+    offset = _goal_offset(pico)
+    return offset is None or offset[0] <= reach_m
+
+
+@library.condition("facing_sign_way")
+def facing_sign_way(pico: Pico, tolerance_deg: float = 3.0) -> bool:
+    """PICO's heading is within ``tolerance_deg`` of the way the sign points (or there is none)."""
+    way, p = pico.memory.sign_way_rad, pico.percept
+    if way is None or p is None:
+        return True
+    return abs(wrap_angle(way - p.odometry.yaw)) <= math.radians(tolerance_deg)
+
+
+@library.controller("to_sign_goal")
+def to_sign_goal(
+    pico: Pico,
+    speed_mps: float = 0.2,
+    gain: float = 2.0,
+    max_angular_rps: float = 0.8,
+    turn_first_deg: float = 30.0,
+    slow_within_m: float = 0.3,
+    min_speed_mps: float = 0.03,
+) -> Twist:
+    """Drive to the sign's goal: turn on the spot towards it while it is more than
+    ``turn_first_deg`` off ahead, else ω = gain · bearing, slowing over the last
+    ``slow_within_m``."""
+    offset = _goal_offset(pico)
+    if offset is None:
+        return STOP
+    d, bearing = offset
+    w = max(-max_angular_rps, min(max_angular_rps, gain * bearing))
+    if abs(bearing) > math.radians(turn_first_deg):
+        return Twist(angular_z=w)
+    v = max(min_speed_mps, speed_mps * min(1.0, d / slow_within_m)) * math.cos(bearing)
+    return Twist(linear_x=v, angular_z=w)
+
+
+@library.controller("turn_to_sign_way")
+def turn_to_sign_way(
+    pico: Pico, gain: float = 2.0, max_angular_rps: float = 0.8, min_angular_rps: float = 0.15
+) -> Twist:
+    """Turn on the spot to the way the sign points: ω = gain · error, at least
+    ``min_angular_rps``."""
+    way, p = pico.memory.sign_way_rad, pico.percept
+    if way is None or p is None:
+        return STOP
+    err = wrap_angle(way - p.odometry.yaw)
+    speed = max(min_angular_rps, min(max_angular_rps, gain * abs(err)))
+    return Twist(angular_z=math.copysign(speed, err))
+
+
+@library.condition("look_round_due")
+def look_round_due(pico: Pico, camera: bool = True, min_apart_m: float = 2.0) -> bool:
+    """With the camera on (and ``camera``: looking round is wanted), PICO has not looked round
+    within ``min_apart_m`` of here (``mark_looked_round``)."""
+    p = pico.percept
+    if not camera or p is None or p.signs is None:
+        return False
+    last = pico.memory.looked_round_xy
+    return last is None or math.dist(last, (p.odometry.x, p.odometry.y)) > min_apart_m
+
+
+@library.action("mark_looked_round")
+def mark_looked_round(pico: Pico) -> None:
+    """Remember where PICO looked round (``look_round_due``)."""
+    if pico.percept is not None:
+        pico.memory.looked_round_xy = (pico.percept.odometry.x, pico.percept.odometry.y)
+
+
+@library.controller("look_round")
+def look_round(pico: Pico, angular_speed_rps: float = 0.6, side: str = "right") -> Twist:
+    """Turn on the spot towards ``side`` (right: clockwise) so the camera sees all round."""
+    return Twist(angular_z=-angular_speed_rps if side == "right" else angular_speed_rps)
