@@ -287,8 +287,8 @@ transitions:
     dest: RoomLook
     conditions:
       - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
-      - name: crossing_unresolved
-        params: {widths: 0.9, min_distance_m: 0.7, max_time_s: 15.0}
+      - name: room_ahead_to_look
+        params: {widths: 0.9, min_distance_m: 0.7, max_time_s: 15.0, default_width_m: 1.0}
     before: [forget_room_track, enter_room]
   - name: InRoom
     source: EnterCrossing
@@ -313,21 +313,20 @@ transitions:
       - name: room_sign
         # follow_signs: false ignores signs in rooms. The sign seen within recent_s, at most
         # max_distance_m away, pointing within axis_tolerance_deg of a maze axis, on a
-        # corridor's wall (opposite_widths out from its face not seen free). The goal: the
-        # lane's point nearest PICO, at most approach_widths corridor widths before the sign's;
-        # the way to it and along the lane to the sign seen free by the laser, half_width_m either side,
-        # and the lane's middle lane_widths corridor widths past it, margin_m short of any wall
-        # (default_width_m until a corridor width is known).
-        params: &room_sign
-          {follow_signs: true, max_distance_m: 3.5, recent_s: 1.0, lane_widths: 0.5, approach_widths: 0.5,
-           opposite_widths: 1.3, half_width_m: 0.2,
-           margin_m: 0.05, axis_tolerance_deg: 30.0, default_width_m: 1.0}
+        # corridor's wall: the beam to opposite_widths widths out from its face ends before (a
+        # wall across, not the open room). The goal: a point of its lane before it, the nearest
+        # of 0.5, 1, ... approach_widths corridor widths back whose way from PICO the laser sees
+        # free, half_width_m either side (Safety's 0.30 m and a little), margin_m short of any
+        # wall (default_width_m until a corridor width is known). aim_at_sign: the same values.
+        params:
+          {follow_signs: true, max_distance_m: 3.5, recent_s: 1.0, approach_widths: 1.5,
+           opposite_widths: 1.3, half_width_m: 0.32, margin_m: 0.05, axis_tolerance_deg: 30.0,
+           default_width_m: 1.0}
     before:
       - name: aim_at_sign
         params:
-          {max_distance_m: 3.5, recent_s: 1.0, lane_widths: 0.5, approach_widths: 0.5,
-           opposite_widths: 1.3, half_width_m: 0.2, margin_m: 0.05,
-           axis_tolerance_deg: 30.0, default_width_m: 1.0}
+          {max_distance_m: 3.5, recent_s: 1.0, approach_widths: 1.5, opposite_widths: 1.3,
+           half_width_m: 0.32, margin_m: 0.05, axis_tolerance_deg: 30.0, default_width_m: 1.0}
   - name: LookRound
     source: Room
     dest: RoomLook
@@ -337,17 +336,17 @@ transitions:
     source: RoomLook
     dest: Room
     conditions:
-      - {name: time_in_state_over, params: {seconds: 10.5}}
+      - {name: looked_round, params: {seconds: 10.5}}
   - name: AtSignGoal
     source: ToSign
     dest: SignTurn
     conditions:
       - {name: at_sign_goal, params: {reach_m: 0.08}}
-  - name: SignGoalLost  # not there in this long (Safety's detours): follow the wall again
+  - name: SignGoalLost
     source: [ToSign, SignTurn, SignLane]
     dest: Room
     conditions:
-      - {name: time_in_state_over, params: {seconds: 20.0}}
+      - {name: sign_goal_lost, params: {seconds: 20.0}}
     before: [forget_room_track]
   - name: FacingSignWay
     source: SignTurn

@@ -60,7 +60,7 @@ def test_gen_maze_signs_point_along_the_way_out(tmp_path: Path) -> None:
     grid = parse_grid(drawing)
     path = gen.solution_path(grid)
     signs = gen.place_signs(drawing)
-    assert len(signs) == 4
+    assert len(signs) == 5  # 4 crossings' and one beside the mouth the way leaves its room by
     # On the way out: a crossing's cell, or the cell just before or beyond it.
     assert all(
         min(abs(r - pr) + abs(c - pc) for pr, pc in path) <= 1
@@ -74,7 +74,30 @@ def test_gen_maze_signs_point_along_the_way_out(tmp_path: Path) -> None:
         == 0
     )
     assert cli(["check", str(out)]) == 0
-    assert out.read_text().count("cell:") == 4
+    assert out.read_text().count("cell:") == 5
+
+
+def test_gen_maze_puts_a_sign_beside_the_mouth_the_way_leaves_a_room_by() -> None:
+    gen = _tool("gen_maze")
+    from pico_fsm.sim.textgrid import parse_grid
+
+    drawing = gen.generate_grid(5, 5, 1, 8)
+    grid = parse_grid(drawing)
+    area = gen.open_areas(grid)
+    assert set(area) == {(2, 3), (3, 3), (2, 4), (3, 4)}  # a 2 x 2 block with no inner wall
+    path = gen.solution_path(grid)
+    leave = next(i for i, c in enumerate(path) if c in area and path[i + 1] not in area)
+    out = path[leave + 1]  # (1, 4): the corridor cell just outside the mouth, going north
+    assert out == (1, 4)
+    assert {"cell": [1, 4], "wall": "east", "points": "left", "size_m": 0.3} in gen.place_signs(
+        drawing
+    )
+    # Misleading: beside another mouth of the room (not the way in, not the way out).
+    wrong = gen.place_signs(drawing, misleading=1.0)
+    mouths = gen._mouths(grid, area, 0)
+    beside = {(m[0][0] + m[1][0], m[0][1] + m[1][1]) for m in mouths}
+    assert not any(s["cell"] == [1, 4] for s in wrong if s["wall"] in ("east", "west"))
+    assert any(tuple(s["cell"]) in beside - {(1, 4), (4, 3)} for s in wrong)
 
 
 def test_gen_maze_misleading_signs_point_elsewhere() -> None:

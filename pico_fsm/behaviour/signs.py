@@ -100,11 +100,11 @@ def mark_used(pico: Pico, sign: ConfirmedSign, way: str, choice: str) -> dict[st
 # take. A confirmed sign on a corridor's wall (a wall across from it about a corridor width
 # away, not the open room) says there: the lane in front of me, the way I point. The lane is the
 # line half a corridor width out from the sign's face, along the way it points; PICO drives to
-# the point of that lane nearest to it, but not past the sign and at most ``approach_widths``
-# corridor widths before it (the sign's own point for a sign on a far wall, the mouth for a sign
-# beside a mouth, straight across the room), turns the way the sign points and drives on along
-# the lane into the corridor (Normal, where the Mapper records the mouth as any other). The sign must be in view now, near, and the way to the lane and one
-# lane past the sign must be free space the laser sees.
+# a point of that lane before the sign (the sign's own point for a sign on a far wall; before a
+# mouth for a sign beside it: the nearest of half a width, a width, ... up to ``approach_widths``
+# widths back whose way from PICO the laser sees free), turns the way the sign points and drives
+# on along the lane into the corridor (Normal, where the Mapper records the mouth as any
+# other). The sign must be in view now and near.
 
 
 @dataclass(frozen=True)
@@ -163,24 +163,66 @@ def seen_free(
     return bool(np.all(seen >= dist[judged] + margin_m))
 
 
+def beam_hit(percept: Percept, point: tuple[float, float]) -> tuple[float, float] | None:
+    """Where the laser's beam towards ``point`` (odometry) ends (averaged range), None: out of
+    its view or an unusable beam; a beam with no return ends far beyond."""
+    pose = percept.odometry
+    angles = percept.angles
+    dx, dy = point[0] - pose.x, point[1] - pose.y
+    bearing = wrap_angle(math.atan2(dy, dx) - pose.yaw)
+    if not len(angles) or not angles[0] <= bearing <= angles[-1]:
+        return None
+    i = min(int(np.searchsorted(angles, bearing)), len(angles) - 1)
+    if percept.valid is not None and len(percept.valid) == len(angles) and not percept.valid[i]:
+        return None
+    r = float(percept.ranges[i])
+    if math.isnan(r):
+        return None
+    r = min(r, 1e3)
+    heading = pose.yaw + bearing
+    return pose.x + r * math.cos(heading), pose.y + r * math.sin(heading)
+
+
+def _lane_goal(
+    percept: Percept,
+    here: tuple[float, float],
+    lane: tuple[float, float],
+    way: tuple[float, float],
+    width: float,
+    approach_widths: float,
+    half_width_m: float,
+    margin_m: float,
+) -> tuple[float, float] | None:
+    """The lane's point to drive to: PICO's own projection on it (not past the sign's point
+    ``lane``), else half a width, a width, ... up to ``approach_widths`` widths before ``lane``
+    — the first whose strip from PICO is seen free (an oblique way to a mouth cuts its corner;
+    one from farther back does not). None: none is."""
+    along = min(0.0, (here[0] - lane[0]) * way[0] + (here[1] - lane[1]) * way[1])
+    steps = [k * 0.5 for k in range(1, int(2 * approach_widths) + 1)]
+    for back in sorted({min(-along, k * width) for k in steps} or {-along}):
+        goal = (lane[0] - back * way[0], lane[1] - back * way[1])
+        if seen_free(percept, here, goal, half_width_m, margin_m):
+            return goal
+    return None
+
+
 def room_sign_goal(
     pico: Pico,
     max_distance_m: float = 3.5,
     recent_s: float = 1.0,
-    lane_widths: float = 0.5,
-    approach_widths: float = 0.5,
+    approach_widths: float = 1.5,
     opposite_widths: float = 1.3,
-    half_width_m: float = 0.2,
+    half_width_m: float = 0.32,
     margin_m: float = 0.05,
     axis_tolerance_deg: float = 30.0,
     default_width_m: float = 1.0,
 ) -> RoomSign | None:
     """The nearest unused confirmed sign seen in the last ``recent_s``, at most
     ``max_distance_m`` away, pointing within ``axis_tolerance_deg`` of a maze axis, whose lane
-    PICO can reach (see above: the goal at most ``approach_widths`` corridor widths before the
-    sign's point of the lane; the strips to the goal and on along the lane to the sign seen
-    free, ``half_width_m`` either side, and the lane's middle ``lane_widths`` corridor widths
-    past the sign, all ``margin_m`` short of any wall);
+    PICO can reach (:func:`_lane_goal`: at most ``approach_widths`` corridor widths before the
+    sign's point of the lane, the strip to it seen free ``half_width_m`` either side and
+    ``margin_m`` short of any wall — the lane on from there is seen from the goal, SignLane
+    stops at a wall);
     None: there is none. The corridor width is the remembered one (``default_width_m`` until
     one is)."""
     percept = pico.percept
@@ -203,21 +245,15 @@ def room_sign_goal(
         nx, ny = -ay, ax  # the face's normal: the side of the wall PICO is on
         if (here[0] - sign.x) * nx + (here[1] - sign.y) * ny < 0:
             nx, ny = -nx, -ny
-        lane = (sign.x + nx * width / 2, sign.y + ny * width / 2)
         across = (sign.x + nx * opposite_widths * width, sign.y + ny * opposite_widths * width)
-        if seen_free(percept, across, across, 0.0, margin_m):
+        hit = beam_hit(percept, across)
+        if hit is None or math.dist(here, hit) >= math.dist(here, across) + margin_m:
             continue  # no wall across from it: a sign on a room's own wall, not a corridor's
-        along = (here[0] - lane[0]) * ax + (here[1] - lane[1]) * ay
-        along = max(-approach_widths * width, min(0.0, along))
-        goal = (lane[0] + along * ax, lane[1] + along * ay)
-        beyond = (lane[0] + lane_widths * width * ax, lane[1] + lane_widths * width * ay)
-        if not (
-            seen_free(percept, here, goal, half_width_m, margin_m)
-            and seen_free(percept, goal, lane, half_width_m, margin_m)
-            and seen_free(percept, lane, beyond, 0.0, margin_m)
-        ):
-            continue
-        if best is None or d < best[0]:
+        lane = (sign.x + nx * width / 2, sign.y + ny * width / 2)
+        goal = _lane_goal(
+            percept, here, lane, (ax, ay), width, approach_widths, half_width_m, margin_m
+        )
+        if goal is not None and (best is None or d < best[0]):
             best = (d, RoomSign(sign, goal, way))
     return None if best is None else best[1]
 
@@ -228,10 +264,9 @@ def room_sign(
     follow_signs: bool = True,
     max_distance_m: float = 3.5,
     recent_s: float = 1.0,
-    lane_widths: float = 0.5,
-    approach_widths: float = 0.5,
+    approach_widths: float = 1.5,
     opposite_widths: float = 1.3,
-    half_width_m: float = 0.2,
+    half_width_m: float = 0.32,
     margin_m: float = 0.05,
     axis_tolerance_deg: float = 30.0,
     default_width_m: float = 1.0,
@@ -245,10 +280,9 @@ def room_sign(
             pico,
             max_distance_m,
             recent_s,
-            lane_widths,
             approach_widths,
             opposite_widths,
-            half_width_m,
+                half_width_m,
             margin_m,
             axis_tolerance_deg,
             default_width_m,
@@ -262,10 +296,9 @@ def aim_at_sign(
     pico: Pico,
     max_distance_m: float = 3.5,
     recent_s: float = 1.0,
-    lane_widths: float = 0.5,
-    approach_widths: float = 0.5,
+    approach_widths: float = 1.5,
     opposite_widths: float = 1.3,
-    half_width_m: float = 0.2,
+    half_width_m: float = 0.32,
     margin_m: float = 0.05,
     axis_tolerance_deg: float = 30.0,
     default_width_m: float = 1.0,
@@ -277,7 +310,6 @@ def aim_at_sign(
         pico,
         max_distance_m,
         recent_s,
-        lane_widths,
         approach_widths,
         opposite_widths,
         half_width_m,
@@ -379,3 +411,34 @@ def mark_looked_round(pico: Pico) -> None:
 def look_round(pico: Pico, angular_speed_rps: float = 0.6, side: str = "right") -> Twist:
     """Turn on the spot towards ``side`` (right: clockwise) so the camera sees all round."""
     return Twist(angular_z=-angular_speed_rps if side == "right" else angular_speed_rps)
+
+
+@library.condition("room_ahead_to_look")
+def room_ahead_to_look(
+    pico: Pico,
+    widths: float = 0.9,
+    min_distance_m: float = 0.7,
+    max_time_s: float = 15.0,
+    default_width_m: float = 1.0,
+) -> bool:
+    """``crossing_unresolved`` sooner: Enter Crossing has gone ``widths`` corridor widths (at
+    least ``min_distance_m``) past the corridor's end, or ``max_time_s``, with no crossing
+    centre — past a crossing's centre, before ``InRoom`` gives up on one: the place to look
+    round for a room's sign (seen from inside the room, not from the corridor's end)."""
+    from pico_fsm.behaviour.conditions import crossing_unresolved
+
+    return crossing_unresolved(pico, widths, min_distance_m, max_time_s, default_width_m)
+
+
+@library.condition("looked_round")
+def looked_round(pico: Pico, seconds: float = 10.5) -> bool:
+    """RoomLook has turned for ``seconds``: once round at ``look_round``'s speed (2π / 0.6
+    rad/s is 10.5 s)."""
+    return pico.t - pico.state_entered_t > seconds
+
+
+@library.condition("sign_goal_lost")
+def sign_goal_lost(pico: Pico, seconds: float = 20.0) -> bool:
+    """Going by a room's sign (ToSign, SignTurn, SignLane) has taken more than ``seconds`` in
+    one state: Safety's detours lost the lane; follow the wall again."""
+    return pico.t - pico.state_entered_t > seconds
