@@ -282,7 +282,7 @@ def room_sign(
             recent_s,
             approach_widths,
             opposite_widths,
-                half_width_m,
+            half_width_m,
             margin_m,
             axis_tolerance_deg,
             default_width_m,
