@@ -281,7 +281,7 @@ transitions:
       - {name: past_corridor_end, params: {widths: 0.3, min_distance_m: 0.25}}
     before: [forget_room_track]
   # With the camera on, look round for a sign before that (a room's sign beside its mouth is
-  # seen from its middle, not from the corridor's end); no sign: Room all the same.
+  # seen from its middle, not from the corridor's end); no sign: on looking for the centre.
   - name: LookInRoom
     source: EnterCrossing
     dest: RoomLook
@@ -289,7 +289,6 @@ transitions:
       - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
       - name: room_ahead_to_look
         params: {widths: 0.9, min_distance_m: 0.7, max_time_s: 15.0, default_width_m: 1.0}
-    before: [forget_room_track, enter_room]
   - name: InRoom
     source: EnterCrossing
     dest: Room
@@ -323,6 +322,7 @@ transitions:
            opposite_widths: 1.3, half_width_m: 0.32, margin_m: 0.05, axis_tolerance_deg: 30.0,
            default_width_m: 1.0}
     before:
+      - enter_room  # (in a room already: the same room, nothing changes)
       - name: aim_at_sign
         params:
           {max_distance_m: 3.5, recent_s: 1.0, approach_widths: 1.5, opposite_widths: 1.3,
@@ -332,6 +332,13 @@ transitions:
     dest: RoomLook
     conditions:
       - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
+  - name: LookedRoundInCrossing  # no sign: back to Enter Crossing, its time-out restarted
+    source: RoomLook
+    dest: EnterCrossing
+    conditions:
+      - {name: looked_round, params: {seconds: 10.5}}
+      - {name: came_from, params: {state: EnterCrossing}}
+    before: [resume_crossing]
   - name: LookedRound  # a full turn at angular_speed_rps: 2π / 0.6 rad/s
     source: RoomLook
     dest: Room

@@ -122,3 +122,17 @@ def test_gen_maze_writes_signs_in_both_formats(tmp_path: Path, maze_kind: str) -
     maze = load_maze(out)
     assert len(maze.signs) == 2
     assert all(math.isfinite(s.x) for s in maze.signs)
+
+
+def test_sign_acceptance_rows_are_maze_acceptances_with_the_sign_columns() -> None:
+    signs = _tool("sign_acceptance")
+    acceptance = _tool("maze_acceptance")
+    spec = next(s for s in signs.maze_specs(10) if s.rows * s.cols <= 15)
+    row = signs.run_one(spec, 0, 0.0, 2.0)
+    columns = set(acceptance.failed_row(spec, 0, "x"))
+    assert columns <= set(row)
+    assert {"signs", "seen", "decided", "obeyed", "vision_ms_per_tick", "real_time_factor"} <= set(
+        row
+    )
+    assert row["maze"] == spec.name and row["signs"] >= 1 and row["reason"] == "timeout"
+    assert row["vision_ms_per_tick"] is not None  # the camera was on

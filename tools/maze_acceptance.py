@@ -183,8 +183,8 @@ def run_one(
         session = Session.build(spec.build(), seed=seed, overrides=overrides)
         ep = run_episode(session, max_time_s=max_time_s)
     except Exception as exc:  # one broken run must not lose the table (nor the worker pool)
-        return _failed_row(spec, seed, _describe(exc))
-    row = _episode_row(spec, seed, ep, _loops(session))
+        return failed_row(spec, seed, describe_error(exc))
+    row = episode_row(spec, seed, ep, loops_closed(session))
     if replay and ep.solved:
         row.update(replay_columns(spec, seed, overrides, ep, max_time_s))
     return row
@@ -211,7 +211,7 @@ def replay_columns(
         )
         ep = run_episode(session, max_time_s=max_time_s)
     except Exception as exc:  # a broken replay must not lose its exploration's row
-        return {**NOT_REPLAYED, "replay_solved": False, "replay_error": _describe(exc)}
+        return {**NOT_REPLAYED, "replay_solved": False, "replay_error": describe_error(exc)}
     return {
         "replay_solved": ep.solved,
         "replay_distance_m": round(ep.distance_m, 2),
@@ -221,7 +221,7 @@ def replay_columns(
     }
 
 
-def _describe(exc: Exception) -> str:
+def describe_error(exc: Exception) -> str:
     return f"{type(exc).__name__}: {exc}"
 
 
@@ -229,7 +229,9 @@ def _round2(value: float | None) -> float | None:
     return None if value is None else round(value, 2)
 
 
-def _episode_row(spec: MazeSpec, seed: int, ep: Episode, loops_closed: int) -> dict:
+def episode_row(spec: MazeSpec, seed: int, ep: Episode, loops: int) -> dict:
+    """One run's row of the acceptance tables (this one and ``tools/sign_acceptance.py``'s,
+    which adds its sign columns): ``loops`` is how many loops the Mapper closed."""
     return {
         "maze": spec.name,
         "seed": seed,
@@ -243,13 +245,14 @@ def _episode_row(spec: MazeSpec, seed: int, ep: Episode, loops_closed: int) -> d
         "geodesic_path_m": _round2(ep.geodesic_path_m),
         "collisions": len(ep.collisions),
         "crossings": len(ep.crossings),
-        "loops_closed": loops_closed,
+        "loops_closed": loops,
         "error": ep.error,
         **NOT_REPLAYED,
     }
 
 
-def _failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
+def failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
+    """The row of a run that raised (``error``: what), so the table keeps it."""
     return {
         "maze": spec.name,
         "seed": seed,
@@ -269,7 +272,8 @@ def _failed_row(spec: MazeSpec, seed: int, error: str) -> dict:
     }
 
 
-def _loops(session: Session) -> int:
+def loops_closed(session: Session) -> int:
+    """How many loops the session's Mapper closed."""
     mapper = getattr(getattr(session.behaviour, "pico", None), "mapper", None)
     return len(getattr(mapper, "loops", []))
 

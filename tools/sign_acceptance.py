@@ -29,10 +29,18 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
 from gen_maze import SignOptions, generate_maze  # noqa: E402
-from maze_acceptance import MazeSpec, pick_grid_mazes  # noqa: E402
+from maze_acceptance import (  # noqa: E402
+    MazeSpec,
+    describe_error,
+    episode_row,
+    failed_row,
+    loops_closed,
+    pick_grid_mazes,
+)
 
 from pico_fsm.config import parse_override  # noqa: E402
-from pico_fsm.run import Session, run_episode  # noqa: E402
+from pico_fsm.run import Episode, Session, run_episode  # noqa: E402
+from pico_fsm.sim.maze import Maze  # noqa: E402
 
 CAMERA_ON = (
     "robot.camera.enabled=true",
@@ -47,34 +55,30 @@ def maze_specs(count: int, pick_seed: int = 0) -> list[MazeSpec]:
 
 
 def run_one(spec: MazeSpec, seed: int, misleading: float, max_time_s: float | None) -> dict:
+    """One run's row: ``maze_acceptance``'s columns and the signs' (in the maze, seen, that
+    decided, obeyed), the real-time factor and the Vision node's cost per tick."""
     options = SignOptions(fraction=1.0, misleading=misleading)
     maze = generate_maze(
         spec.rows, spec.cols, spec.cell_m, spec.wall_m, spec.loops, spec.seed, options
     )
     maze = replace(maze, name=spec.name)
-    session = Session.build(maze, seed=seed, overrides=[parse_override(t) for t in CAMERA_ON])
-    ep = run_episode(session, max_time_s=max_time_s)
-    signs: dict[str, Any] = ep.signs or {}
+    try:
+        session = Session.build(maze, seed=seed, overrides=[parse_override(t) for t in CAMERA_ON])
+        ep = run_episode(session, max_time_s=max_time_s)
+    except Exception as exc:  # one broken run must not lose the table (nor the worker pool)
+        return {**failed_row(spec, seed, describe_error(exc)), **_sign_columns(maze, None)}
+    return {**episode_row(spec, seed, ep, loops_closed(session)), **_sign_columns(maze, ep)}
+
+
+def _sign_columns(maze: Maze, ep: Episode | None) -> dict[str, Any]:
+    signs: dict[str, Any] = (ep.signs if ep is not None else None) or {}
     return {
-        "maze": spec.name,
-        "seed": seed,
-        "solved": ep.solved,
-        "reason": ep.reason,
-        "sim_time_s": round(ep.sim_time_s, 2),
-        "wall_time_s": round(ep.wall_time_s, 2),
-        "real_time_factor": round(ep.real_time_factor, 1),
-        "distance_m": round(ep.distance_m, 2),
-        "shortest_path_m": None if ep.shortest_path_m is None else round(ep.shortest_path_m, 2),
-        "exploration_ratio": None
-        if ep.exploration_ratio is None
-        else round(ep.exploration_ratio, 3),
-        "collisions": len(ep.collisions),
+        "real_time_factor": None if ep is None else round(ep.real_time_factor, 1),
         "signs": len(maze.signs),
         "seen": len(signs.get("seen", [])),
         "decided": len(signs.get("decided", [])),
         "obeyed": signs.get("obeyed", 0),
-        "vision_ms_per_tick": ep.stage_ms_per_tick.get("vision"),
-        "error": ep.error,
+        "vision_ms_per_tick": None if ep is None else ep.stage_ms_per_tick.get("vision"),
     }
 
 

@@ -23,7 +23,6 @@ from pico_fsm.behaviour.strategies import SIDES, make_strategy
 log = logging.getLogger(__name__)
 
 
-
 @library.action("remember_width")
 def remember_width(
     pico: Pico,
@@ -157,6 +156,8 @@ def choose_direction(
         else None
     )
     options = _choosable(pico)
+    if sign is not None and sign[0] not in options:
+        sign = None  # pointing at a wall of this crossing: another crossing's sign (seen behind)
     code = pico.situation.code
     if not options and "back" in pico.situation.openings:
         turn_back(pico)

@@ -48,10 +48,11 @@ class Memory:
     signs_used: set[tuple[str, float, float]] = field(default_factory=set)
     signs_decided: list[dict[str, Any]] = field(default_factory=list)
     # A sign that decided in a room (``aim_at_sign``): the point to drive to, odometry m, and
-    # the way to go from there (odometry yaw, rad); where PICO last looked round in a room.
+    # the way to go from there (odometry yaw, rad); where and when PICO last looked round.
     sign_goal_xy: tuple[float, float] | None = None
     sign_way_rad: float | None = None
     looked_round_xy: tuple[float, float] | None = None
+    looked_round_t: float | None = None  # simulated s
     # Strategy objects used without a mapper (``choose_direction``), one per strategy name.
     strategies: dict[str, Any] = field(default_factory=dict)
     rng: Any = None  # the run's seeded numpy Generator (set by the runtime)

@@ -402,9 +402,10 @@ def look_round_due(pico: Pico, camera: bool = True, min_apart_m: float = 2.0) ->
 
 @library.action("mark_looked_round")
 def mark_looked_round(pico: Pico) -> None:
-    """Remember where PICO looked round (``look_round_due``)."""
+    """Remember where PICO looked round (``look_round_due``), and when (``resume_crossing``)."""
     if pico.percept is not None:
         pico.memory.looked_round_xy = (pico.percept.odometry.x, pico.percept.odometry.y)
+        pico.memory.looked_round_t = pico.t
 
 
 @library.controller("look_round")
@@ -442,3 +443,12 @@ def sign_goal_lost(pico: Pico, seconds: float = 20.0) -> bool:
     """Going by a room's sign (ToSign, SignTurn, SignLane) has taken more than ``seconds`` in
     one state: Safety's detours lost the lane; follow the wall again."""
     return pico.t - pico.state_entered_t > seconds
+
+
+@library.action("resume_crossing")
+def resume_crossing(pico: Pico) -> None:
+    """Back to Enter Crossing after looking round: the time spent looking does not count
+    towards ``crossing_unresolved``'s ``max_time_s`` (``mark_entry``'s time moves on by it)."""
+    mem = pico.memory
+    if mem.entry_t is not None and mem.looked_round_t is not None:
+        mem.entry_t += pico.t - max(mem.looked_round_t, mem.entry_t)

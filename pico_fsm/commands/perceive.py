@@ -10,43 +10,28 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
-from pico_fsm.commands.scan import check_free, parse_pose
+from pico_fsm.commands._motion import (
+    add_motion_arguments,
+    commands,
+    moving,
+    output_kind,
+    split_overrides,
+    start_pose,
+)
 from pico_fsm.errors import InputError, Location
 
-if TYPE_CHECKING:  # the config, numpy and the sim are imported when the command runs
-    from pico_fsm.config import Override
-    from pico_fsm.messages import Twist
-    from pico_fsm.sim.simconfig import SimConfig
-
 HELP = "raw, smoothed and averaged ranges with the minima marked, as PNG or GIF"
-STEMS = ("perception", "robot")
-STILL_S = 1.0  # a GIF of a standing robot covers this much simulated time
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_maze_argument(parser)
-    motion = parser.add_mutually_exclusive_group()
-    motion.add_argument(
-        "--pose",
-        default=None,
-        metavar="X,Y,YAW",
-        help="PICO stands here: metres, metres, radians (default: the spawn)",
-    )
-    motion.add_argument(
-        "--drive",
-        type=float,
-        default=None,
-        metavar="SECONDS",
-        help="drive straight ahead from the spawn for this many simulated seconds",
-    )
-    motion.add_argument(
-        "--keys",
-        default=None,
-        metavar="STRING",
-        help="replay teleop keystrokes (W/S/A/D, space stops) from the spawn",
+    add_motion_arguments(
+        parser,
+        pose_help="PICO stands here: metres, metres, radians (default: the spawn)",
+        drive_help="drive straight ahead from the spawn for this many simulated seconds",
+        keys_help="replay teleop keystrokes (W/S/A/D, space stops) from the spawn",
     )
     add_seed_argument(parser)
     add_set_argument(parser, "perception.averaging.method=median")
@@ -62,51 +47,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _output_kind(path: Path) -> str:
-    kind = path.suffix.lower().lstrip(".")
-    if kind not in ("png", "gif"):
-        raise InputError(Location("-o"), f"'{path}': expected a .png or .gif file")
-    return kind
-
-
-def _split_overrides(texts: list[str]) -> list[Override]:
-    from pico_fsm.config import parse_override
-
-    overrides = [parse_override(t) for t in texts]
-    for ov in overrides:
-        if ov.file not in STEMS:
-            raise InputError(
-                Location("--set"),
-                f"'{ov.text}': this command reads only perception.* and robot.* settings",
-            )
-    return overrides
-
-
-def _commands(args: argparse.Namespace, config: SimConfig) -> list[Twist]:
-    """The command held at each laser tick."""
-    from pico_fsm.commands.teleop import command_for
-    from pico_fsm.messages import STOP, Twist
-
-    rate = config.laser.rate_hz
-    if args.drive is not None:
-        if not (math.isfinite(args.drive) and args.drive > 0):
-            raise InputError(Location("--drive"), f"expected a positive number, got {args.drive}")
-        return [Twist(config.teleop.forward_mps, 0.0)] * max(1, round(args.drive * rate))
-    if args.keys is not None:
-        per_key = max(1, round(config.teleop.seconds_per_key * rate))
-        cmds: list[Twist] = []
-        cmd = STOP
-        for key in args.keys:
-            if key.lower() == "q":
-                break
-            cmd = command_for(key, cmd, config.teleop)
-            cmds += [cmd] * per_key
-        if not cmds:
-            raise InputError(Location("--keys"), "no keystrokes to replay")
-        return cmds
-    return [STOP] * max(1, round(STILL_S * rate))
-
-
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -117,30 +57,27 @@ def run(args: argparse.Namespace) -> int:
     from pico_fsm.sim.world import World
     from pico_fsm.viz.perception_plot import save_perception_gif, save_perception_png
 
-    kind = _output_kind(args.output)
+    kind = output_kind(args.output)
     if args.every < 1:
         raise InputError(Location("--every"), f"expected a positive integer, got {args.every}")
-    overrides = _split_overrides(args.overrides)
+    overrides = split_overrides(args.overrides)
     params = load_perception_params(overrides=overrides)
     config = load_sim_config(overrides=overrides)
     maze = load_maze(args.maze)
-    pose = parse_pose(args.pose) if args.pose is not None else maze.spawn
-    check_free(
-        maze, pose, config.robot.radius_m, "--pose" if args.pose else maze.source or maze.name
-    )
-    commands = _commands(args, config)
-    if kind == "png" and args.drive is None and args.keys is None:
-        commands = commands[: params.averaging.scans]  # enough ticks to fill the averaging
+    pose = start_pose(args, maze, config)
+    held = commands(args, config)
+    if kind == "png" and not moving(args):
+        held = held[: params.averaging.scans]  # enough ticks to fill the averaging
 
     world = World(maze, config, np.random.default_rng(args.seed), pose=pose)
     pipeline = Pipeline(params)
     pipeline.reset()
     frames, titles = [], []
     result = pipeline.process(world.scan())
-    for tick, cmd in enumerate(commands, start=1):
+    for tick, cmd in enumerate(held, start=1):
         world.step(cmd, config.laser.period_s)
         result = pipeline.process(world.scan())
-        if kind == "gif" and (tick % args.every == 0 or tick == len(commands)):
+        if kind == "gif" and (tick % args.every == 0 or tick == len(held)):
             p = world.pose
             frames.append(result)
             titles.append(
@@ -164,5 +101,5 @@ def run(args: argparse.Namespace) -> int:
         or "none"
     )
     frames_text = f", {len(frames)} frames" if kind == "gif" else ""
-    print(f"perceive: {len(commands) + 1} scans{frames_text}; last minima: {minima} -> {out}")
+    print(f"perceive: {len(held) + 1} scans{frames_text}; last minima: {minima} -> {out}")
     return 0

@@ -16,35 +16,27 @@ import math
 from pathlib import Path
 
 from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
-from pico_fsm.commands.perceive import _commands, _output_kind, _split_overrides
-from pico_fsm.commands.scan import check_free, parse_pose
-from pico_fsm.errors import InputError, Location
+from pico_fsm.commands._motion import (
+    add_motion_arguments,
+    commands,
+    moving,
+    output_kind,
+    split_overrides,
+    start_pose,
+)
 
 HELP = "the camera frame with the detected arrow signs, as PNG or GIF"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_maze_argument(parser)
-    motion = parser.add_mutually_exclusive_group()
-    motion.add_argument(
-        "--pose", default=None, metavar="X,Y,YAW", help="PICO stands here (default: the spawn)"
-    )
-    motion.add_argument(
-        "--drive",
-        type=float,
-        default=None,
-        metavar="SECONDS",
-        help="drive straight ahead from the spawn (or --from) for this many simulated seconds",
-    )
-    motion.add_argument(
-        "--keys", default=None, metavar="STRING", help="replay teleop keystrokes (W/S/A/D)"
-    )
-    parser.add_argument(
-        "--from",
-        dest="start",
-        default=None,
-        metavar="X,Y,YAW",
-        help="with --drive/--keys: start here instead of the spawn",
+    add_motion_arguments(
+        parser,
+        pose_help="PICO stands here (default: the spawn)",
+        drive_help="drive straight ahead from the spawn (or --from) for this many simulated"
+        " seconds",
+        keys_help="replay teleop keystrokes (W/S/A/D)",
+        from_help="with --drive/--keys: start here instead of the spawn",
     )
     add_seed_argument(parser)
     add_set_argument(parser, "robot.camera.hfov_deg=75")
@@ -65,23 +57,17 @@ def run(args: argparse.Namespace) -> int:
     from pico_fsm.sim.world import World
     from pico_fsm.viz.vision_frames import annotate, save_gif, save_png
 
-    kind = _output_kind(args.output)
-    overrides = _split_overrides(args.overrides)
+    kind = output_kind(args.output)
+    overrides = split_overrides(args.overrides)
     params = load_perception_params(overrides=overrides)
     config = load_sim_config(overrides=overrides)
     config = dataclasses.replace(config, camera=dataclasses.replace(config.camera, enabled=True))
     maze = load_maze(args.maze)
-    moving = args.drive is not None or args.keys is not None
-    if args.start is not None and not moving:
-        raise InputError(Location("--from"), "--from goes with --drive or --keys")
-    given = args.pose if args.pose is not None else args.start
-    pose = parse_pose(given) if given is not None else maze.spawn
-    flag = "--pose" if args.pose is not None else "--from"
-    check_free(maze, pose, config.robot.radius_m, flag if given else maze.source or maze.name)
+    pose = start_pose(args, maze, config)
     every = max(1, round(config.laser.rate_hz / config.camera.rate_hz))
-    commands = _commands(args, config)
-    if not moving:  # standing: enough frames for the confirmation, then the last one
-        commands = commands[:1] * (every * params.vision.confirm_m)
+    held = commands(args, config)
+    if not moving(args):  # standing: enough frames for the confirmation, then the last one
+        held = held[:1] * (every * params.vision.confirm_m)
 
     world = World(maze, config, np.random.default_rng(args.seed), pose=pose)
     camera = Camera(config.camera, world.caster, maze.signs)
@@ -89,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     pipeline = Pipeline(params)
     pipeline.reset()
     pictures, signs = [], None
-    for tick, cmd in enumerate(commands):
+    for tick, cmd in enumerate(held):
         perceived = pipeline.process(world.scan())
         if tick % every == 0:
             frame = camera.render(world.pose, stamp=world.time, rng=world.rng)
