@@ -11,15 +11,8 @@ import argparse
 import math
 from pathlib import Path
 
+from pico_fsm.commands import _motion as motion
 from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
-from pico_fsm.commands._motion import (
-    add_motion_arguments,
-    commands,
-    moving,
-    output_kind,
-    split_overrides,
-    start_pose,
-)
 from pico_fsm.errors import InputError, Location
 
 HELP = "raw, smoothed and averaged ranges with the minima marked, as PNG or GIF"
@@ -27,7 +20,7 @@ HELP = "raw, smoothed and averaged ranges with the minima marked, as PNG or GIF"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_maze_argument(parser)
-    add_motion_arguments(
+    motion.add_motion_arguments(
         parser,
         pose_help="PICO stands here: metres, metres, radians (default: the spawn)",
         drive_help="drive straight ahead from the spawn for this many simulated seconds",
@@ -57,16 +50,16 @@ def run(args: argparse.Namespace) -> int:
     from pico_fsm.sim.world import World
     from pico_fsm.viz.perception_plot import save_perception_gif, save_perception_png
 
-    kind = output_kind(args.output)
+    kind = motion.output_kind(args.output)
     if args.every < 1:
         raise InputError(Location("--every"), f"expected a positive integer, got {args.every}")
-    overrides = split_overrides(args.overrides)
+    overrides = motion.split_overrides(args.overrides)
     params = load_perception_params(overrides=overrides)
     config = load_sim_config(overrides=overrides)
     maze = load_maze(args.maze)
-    pose = start_pose(args, maze, config)
-    held = commands(args, config)
-    if kind == "png" and not moving(args):
+    pose = motion.start_pose(args, maze, config)
+    held = motion.commands(args, config)
+    if kind == "png" and not motion.moving(args):
         held = held[: params.averaging.scans]  # enough ticks to fill the averaging
 
     world = World(maze, config, np.random.default_rng(args.seed), pose=pose)

@@ -15,22 +15,15 @@ import dataclasses
 import math
 from pathlib import Path
 
+from pico_fsm.commands import _motion as motion
 from pico_fsm.commands._common import add_maze_argument, add_seed_argument, add_set_argument
-from pico_fsm.commands._motion import (
-    add_motion_arguments,
-    commands,
-    moving,
-    output_kind,
-    split_overrides,
-    start_pose,
-)
 
 HELP = "the camera frame with the detected arrow signs, as PNG or GIF"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_maze_argument(parser)
-    add_motion_arguments(
+    motion.add_motion_arguments(
         parser,
         pose_help="PICO stands here (default: the spawn)",
         drive_help="drive straight ahead from the spawn (or --from) for this many simulated"
@@ -57,16 +50,16 @@ def run(args: argparse.Namespace) -> int:
     from pico_fsm.sim.world import World
     from pico_fsm.viz.vision_frames import annotate, save_gif, save_png
 
-    kind = output_kind(args.output)
-    overrides = split_overrides(args.overrides)
+    kind = motion.output_kind(args.output)
+    overrides = motion.split_overrides(args.overrides)
     params = load_perception_params(overrides=overrides)
     config = load_sim_config(overrides=overrides)
     config = dataclasses.replace(config, camera=dataclasses.replace(config.camera, enabled=True))
     maze = load_maze(args.maze)
-    pose = start_pose(args, maze, config)
+    pose = motion.start_pose(args, maze, config)
     every = max(1, round(config.laser.rate_hz / config.camera.rate_hz))
-    held = commands(args, config)
-    if not moving(args):  # standing: enough frames for the confirmation, then the last one
+    held = motion.commands(args, config)
+    if not motion.moving(args):  # standing: enough frames for the confirmation, then the last one
         held = held[:1] * (every * params.vision.confirm_m)
 
     world = World(maze, config, np.random.default_rng(args.seed), pose=pose)
