@@ -31,6 +31,7 @@ from pico_fsm.behaviour.geometry import (
     one_wall_state,
     pair_state,
     percept_safety_ranges,
+    scan_points,
     sector,
     wall_feet,
     wall_pair,
@@ -510,13 +511,31 @@ def follow_wall(
 
 
 @library.controller("back_off")
-def back_off(pico: Pico, speed_mps: float = 0.1, angular_rps: float = 0.4) -> Twist:
+def back_off(
+    pico: Pico,
+    speed_mps: float = 0.1,
+    angular_rps: float = 0.4,
+    body_radius_m: float = 0.2,
+    rear_margin_m: float = 0.15,
+) -> Twist:
     """No progress: creep backwards, turning away from the nearest thing seen (PICO's laser has
-    no view behind it, so slowly and briefly: the way it came in is the way that was free)."""
+    no view behind it, so slowly and briefly: the way it came in is the way that was free).
+
+    Where the rearmost beams (out to ±135°) show something in the lane the body would back into
+    (``body_radius_m`` plus ``rear_margin_m`` to either side and behind), it only turns: a disc
+    turning on the spot touches nothing."""
     near = nearest_in(pico, -135.0, 135.0)
-    if near is None:
-        return Twist(linear_x=-speed_mps)
-    return Twist(linear_x=-speed_mps, angular_z=-math.copysign(angular_rps, near[0]))
+    turn = 0.0 if near is None else -math.copysign(angular_rps, near[0])
+    if _behind_blocked(pico, body_radius_m + rear_margin_m):
+        return Twist(linear_x=0.0, angular_z=turn or angular_rps)
+    return Twist(linear_x=-speed_mps, angular_z=turn)
+
+
+def _behind_blocked(pico: Pico, reach_m: float) -> bool:
+    """Whether a seen point lies in the lane PICO would back into: ``reach_m`` to either side
+    of its centre line and up to ``reach_m`` behind its centre."""
+    along, lateral = scan_points(pico.percept)
+    return bool(np.any((along < 0) & (along > -reach_m) & (np.abs(lateral) < reach_m)))
 
 
 @library.controller("straight_ahead")
