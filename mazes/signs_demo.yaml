@@ -1,4 +1,5 @@
-# A 5 x 5 maze with arrow signs at the crossings of the way out (the Vision node's demo).
+# A 5 x 5 maze with arrow signs at the crossings of the way out and beside the mouth it leaves
+# its open area by (the Vision node's demo).
 # generated: tools/gen_maze.py --rows 5 --cols 5 --loops 1 --seed 8 --signs -o mazes/signs_demo.yaml
 name: signs_demo
 cell_size_m: 1.0
@@ -20,3 +21,4 @@ signs:
   - {cell: [3, 3], wall: west, points: right, size_m: 0.3}
   - {cell: [2, 4], wall: east, points: left, size_m: 0.3}
   - {cell: [0, 3], wall: north, points: left, size_m: 0.3}
+  - {cell: [1, 4], wall: east, points: left, size_m: 0.3}

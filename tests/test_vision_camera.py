@@ -130,4 +130,4 @@ def test_frames_culled_for_having_no_sign_in_view_have_no_red() -> None:
         else:
             culled += 1
             assert not red, pose
-    assert culled > 100 and shown > 10
+    assert culled > 80 and shown > 10  # of 300 poses in signs_demo (five signs)

@@ -79,7 +79,7 @@ def test_readme_signs_run_follows_the_signs_out(tmp_path: Path, monkeypatch, cap
     capsys.readouterr()
     summary = json.loads((tmp_path / "runs/signs/summary.json").read_text())
     signs = summary["signs"]
-    assert len(signs["in_maze"]) == 4 and signs["obeyed"] >= 2
+    assert len(signs["in_maze"]) == 5 and signs["obeyed"] >= 3
     assert all(d["obeyed"] for d in signs["decided"])
     assert summary["collisions"] == [] and summary["exploration_ratio"] < 1.15
     assert (tmp_path / "runs/signs/trajectory.png").stat().st_size > 0
