@@ -144,8 +144,13 @@ transitions:
   # A view PICO cannot trust (robot.yaml's faults make these): stop before anything reads it,
   # go on where it was once the scans have been clean for hold_s. Its limits are one entry of
   # defaults: above (hold_s: at least the averaging's depth, perception.averaging.scans / 40 Hz).
+  # Not from Safety: it creeps away from the wall at 5 cm/s and returns to the state it
+  # interrupted (Drive Safe's history), which leaving Drive Safe for Blind would overwrite —
+  # back in Normal in the middle of the crossing just turned in, PICO took it for a new one
+  # (with dropouts every Safety near a crossing made a phantom node in the Mapper).
   - name: LaserBlind
-    source: [DriveSafe, Exit]
+    source: [DriveSafe_Normal, DriveSafe_EnterCrossing, DriveSafe_ExitCrossing, DriveSafe_Room,
+             DriveSafe_RoomTurn, DriveSafe_CrossRoom, Exit]
     dest: Blind
     conditions: [view_unusable]
   - name: SeeingEnter
@@ -173,7 +178,7 @@ transitions:
     dest: Exit
     conditions: [{name: came_from, params: {state: Exit}}]
     unless: [view_unusable]
-  - name: Seeing  # from Normal, Safety or a room's turn: Normal sorts it out
+  - name: Seeing  # from Normal or a room's turn: Normal sorts it out
     source: Blind
     dest: DriveSafe
     unless: [view_unusable]
