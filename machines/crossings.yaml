@@ -158,11 +158,12 @@ patterns:
       - free: [70, 110]
       - blocked: [-110, -70]
     # The far corner of the left opening has swung round to 45°. The smoothing window (~20° at
-    # that range) drags a corner's minimum ~5° towards the wall behind it, so it reads 46° about
-    # when it truly is at 41°: from 41° on the centre came ~0.1 m early and PICO left the turn
-    # 0.1 m off the new path's middle (beside its corner post: Safety, phantom crossings).
+    # that range) drags the minimum of a thick wall's corner post ~5° towards the wall behind
+    # it: from 41° on the centre came ~0.1 m early and PICO left the turn 0.1 m off the new
+    # path's middle (beside the post: Safety, phantom crossings). From 44°: a thin wall's corner
+    # (no such drag) still reads it at the centre itself.
     centre:
-      - {minimum: [46, 65], distance: [0.5, 1.0]}
+      - {minimum: [44, 65], distance: [0.5, 1.0]}
     # or its near corner is about to leave the usable view (±130°: the body beams are masked;
     # minima lie within edge_margin_deg of it, ≤ 128°) — an opening into an open room has no
     # far corner. Not nearer than 0.62 w: on the axis the near corner at 128° lies at 0.6 w,
@@ -186,7 +187,7 @@ patterns:
       - blocked: [70, 110]
       - free: [-110, -70]
     centre:  # (see left_straight)
-      - {minimum: [-65, -46], distance: [0.5, 1.0]}
+      - {minimum: [-65, -44], distance: [0.5, 1.0]}
     centre_or:
       - {minimum: [-130, -127], distance: [0.62, 0.8]}
     turn_complete:
@@ -205,9 +206,9 @@ patterns:
       - free: [-12, 12]
       - free: [70, 110]
       - free: [-110, -70]
-    centre:  # both far corners at 45° (read ~5° wider: see left_straight)
-      - {minimum: [46, 65], distance: [0.5, 1.0]}
-      - {minimum: [-65, -46], distance: [0.5, 1.0]}
+    centre:  # both far corners at 45° (a post's reads wider: see left_straight)
+      - {minimum: [44, 65], distance: [0.5, 1.0]}
+      - {minimum: [-65, -44], distance: [0.5, 1.0]}
     turn_complete:
       # The view after any turn looks like the view before it: the turn_complete condition
       # only accepts these once odometry says most of the turn is done.
