@@ -100,3 +100,18 @@ def test_fault_params_are_bounded_as_the_issue_says() -> None:
     assert {f.name: f.metadata for f in dataclasses.fields(SlipParams)}["max_fraction"][
         "max"
     ] == 0.1
+
+
+def test_laser_blind_never_interrupts_safety_so_safety_returns_to_what_it_interrupted() -> None:
+    # Leaving Drive Safe for Blind overwrites Drive Safe's history: Safety's SafeBack would then
+    # resume in Normal mid-crossing (a phantom crossing under dropouts) instead of Exit Crossing.
+    from pico_fsm.fsm.loader import load_machine
+    from pico_fsm.paths import MACHINES_DIR
+
+    spec = load_machine(MACHINES_DIR / "decision_making.yaml")
+
+    def goes_blind(leaf: tuple[str, ...]) -> bool:
+        return any(t.dest == ("Blind",) for t in spec.transitions_for_leaf(leaf))
+
+    assert goes_blind(("DriveSafe", "ExitCrossing")) and goes_blind(("Exit",))
+    assert not goes_blind(("DriveSafe", "Safety"))
