@@ -157,6 +157,8 @@ def choose_direction(
         else None
     )
     options = _choosable(pico)
+    if sign is not None and sign[0] not in options:
+        sign = None  # pointing at a wall of this crossing: another crossing's sign (seen behind)
     code = pico.situation.code
     if not options and "back" in pico.situation.openings:
         turn_back(pico)
