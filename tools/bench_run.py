@@ -7,9 +7,13 @@ machine it moves less than the wall time. ``--numpy-baseline`` also runs the sam
 the compiled kernels swapped for their numpy references (``RayCaster.cast_numpy``,
 ``Pipeline.process_numpy``, ``geometry.safety_ranges_numpy``) in the same process, prints the
 speed-up and whether both summaries are identical (they must be: the kernels are bit-exact).
+``--fsm-baseline`` likewise runs the episode with the machine ticked by transitions' own dispatch
+on every tick (``BuiltMachine.tick_by_transitions``: no guard pre-check, no per-tick condition
+memo) and prints the fsm stage's ratio and whether the summaries are identical.
 
     .venv/bin/python tools/bench_run.py [--scenario FILE --width W | --maze FILE] [--seed N]
-                                        [--max-time S] [--repeats N] [--numpy-baseline] [--json]
+                                        [--max-time S] [--repeats N] [--numpy-baseline]
+                                        [--fsm-baseline] [--json]
 """
 
 from __future__ import annotations
@@ -44,6 +48,19 @@ def numpy_references() -> Iterator[None]:
         yield
     finally:
         RayCaster.cast, Pipeline.process, geometry.safety_ranges = saved  # type: ignore[method-assign]
+
+
+@contextlib.contextmanager
+def transitions_dispatch() -> Iterator[None]:
+    """Every tick through transitions' trigger (the reference of the guard pre-check)."""
+    from pico_fsm.fsm.builder import BuiltMachine
+
+    saved = BuiltMachine.tick
+    BuiltMachine.tick = BuiltMachine.tick_by_transitions  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        BuiltMachine.tick = saved  # type: ignore[method-assign]
 
 
 def _once(args: argparse.Namespace) -> dict:
@@ -81,10 +98,21 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also run with the numpy references of the kernels; print the ratio",
     )
+    p.add_argument(
+        "--fsm-baseline",
+        action="store_true",
+        help="also run with transitions' dispatch on every tick; print the fsm stage's ratio",
+    )
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
     _once(args)  # warm-up: numba's import and the kernels' load, the YAML parser, the caches
     runs = [_once(args) for _ in range(max(1, args.repeats))]
+    fsm_base: list[dict] = []
+    if args.fsm_baseline:
+        for _ in range(max(1, args.repeats)):  # interleaved: the load moves between runs
+            with transitions_dispatch():
+                fsm_base.append(_once(args))
+            runs.append(_once(args))
     best = min(runs, key=lambda r: r["wall_time_s"] / max(r["sim_time_s"], 1e-9))
     ms_per_tick = 1000 * best["wall_time_s"] / max(best["ticks"], 1)
     out = {
@@ -109,6 +137,20 @@ def main(argv: list[str] | None = None) -> int:
             "ratio": round(slow["wall_time_s"] / best["wall_time_s"], 2),
             "identical": all(r["summary"] == best["summary"] for r in base + runs),
         }
+    if args.fsm_baseline:
+        slow_fsm = min(r["stages"]["fsm"] for r in fsm_base)
+        best_fsm = min(r["stages"]["fsm"] for r in runs)
+        slow_run = min(fsm_base, key=lambda r: r["wall_time_s"] / max(r["sim_time_s"], 1e-9))
+        out["fsm_baseline"] = {
+            "wall_time_s": round(slow_run["wall_time_s"], 3),
+            "whole_run_ratio": round(slow_run["wall_time_s"] / best["wall_time_s"], 2),
+            "cpu_ratio": round(
+                min(r["cpu_time_s"] for r in fsm_base) / min(r["cpu_time_s"] for r in runs), 2
+            ),
+            "fsm_ms_per_tick": slow_fsm,
+            "ratio": round(slow_fsm / max(best_fsm, 1e-9), 2),
+            "identical": all(r["summary"] == best["summary"] for r in fsm_base + runs),
+        }
     split = ", ".join(f"{k} {v:.3f}" for k, v in out["split_ms_per_tick"].items())
     print(
         f"{out['run']}: {out['sim_time_s']} s simulated in {out['wall_time_s']} s wall = "
@@ -120,6 +162,14 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"numpy references: {nb['wall_time_s']} s wall ({split} ms/tick); kernels"
             f" {nb['ratio']}x faster; summaries identical: {nb['identical']}"
+        )
+    if args.fsm_baseline:
+        fb = out["fsm_baseline"]
+        print(
+            f"transitions' dispatch every tick: fsm {fb['fsm_ms_per_tick']:.3f} ms/tick,"
+            f" {fb['wall_time_s']} s wall; guards first: fsm {fb['ratio']}x, whole run"
+            f" {fb['whole_run_ratio']}x (CPU time {fb['cpu_ratio']}x) faster; summaries identical:"
+            f" {fb['identical']}"
         )
     if args.json:
         print(json.dumps(out))
