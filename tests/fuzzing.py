@@ -436,6 +436,7 @@ def accepted_run(ws: Workspace, mutated: Path, run_s: float = 5.0) -> str | None
     from pico_fsm.errors import InputError, InputErrors
     from pico_fsm.run import Session, run_episode
     from pico_fsm.scenarios import (
+        STRATEGY_KEY,
         cases,
         load_scenario,
         maze_for,
@@ -463,8 +464,16 @@ def accepted_run(ws: Workspace, mutated: Path, run_s: float = 5.0) -> str | None
             maze = maze_for(sc, case.width_m)
             width = start_width(sc, case.width_m, maze.spawn)
             started = replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
-            machines = ws.machines if mutated.parent == ws.machines else MACHINES_DIR
-            runs.append((started, overrides_for(case), machines))
+            overrides = overrides_for(case)
+            machines = MACHINES_DIR
+            if mutated.parent == ws.machines:
+                machines = ws.machines
+                # A scenario's ``choice`` sets the strategy of the bundled AtCrossing's
+                # choose_direction (STRATEGY_KEY): a valid machine may do without it, and then the
+                # bundled scenario does not apply to it (that error is located, one line). The
+                # machine is judged by its own runs.
+                overrides = [o for o in overrides if not o.text.startswith(STRATEGY_KEY + "=")]
+            runs.append((started, overrides, machines))
         for maze, overrides, machines_dir in runs:
             session = Session.build(maze, overrides=overrides, machines_dir=machines_dir)
             episode = run_episode(session, max_time_s=run_s)

@@ -148,6 +148,15 @@ CASES = [
     ("machines/robot.yaml", r"^noise:\n(  .*\n)+", "", "accepted", ""),  # a section left out
     ("machines/run.yaml", r"^episode:\n(  .*\n)+", "", "accepted", ""),
     ("machines/run.yaml", r"^(.|\n)*", "# Episode settings, cut off\n", "accepted", ""),
+    # Campaign 4 (4383bf3): AtCrossing without its on_enter actions is a valid machine; the
+    # bundled scenario's choice (a strategy for choose_direction) then does not apply to it.
+    (
+        "machines/decision_making.yaml",
+        r"    on_enter:\n      - record_crossing\n(.|\n)*?(?=  - name: Turning)",
+        "",
+        "accepted",
+        "",
+    ),
     ("scenarios/room_with_pillar.yaml", r"^widths_m: .*", "widths_m: []", "rejected", "empty"),
     ("machines/drive_safe.yaml", r"drive: 1", "drive: [-135, 0.25]", "rejected", "drive must be"),
     (
