@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from pico_fsm.behaviour.geometry import wrap_angle
+from pico_fsm.behaviour.geometry import scan_points, wrap_angle
 from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
@@ -58,11 +58,8 @@ def visible(percept: Percept, points: np.ndarray, clearance_m: float) -> np.ndar
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     fx, fy = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]  # robot frame
     dist = np.hypot(fx, fy)
-    angles, ranges = np.asarray(percept.angles), np.asarray(percept.ranges, dtype=float)
-    usable = np.isfinite(ranges)
-    if percept.valid is not None and len(percept.valid) == len(ranges):
-        usable &= np.asarray(percept.valid)
-    ox, oy = ranges[usable] * np.cos(angles[usable]), ranges[usable] * np.sin(angles[usable])
+    angles = np.asarray(percept.angles)
+    ox, oy = scan_points(percept)
     ux, uy = fx / np.maximum(dist, 1e-9), fy / np.maximum(dist, 1e-9)
     along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
     across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
