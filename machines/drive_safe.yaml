@@ -44,6 +44,12 @@ defaults:
     wide_span: 1.5
     flat_tolerance_m: 0.08
   trace_room: {sample_m: 0.25}
+  # A mouth is recorded as the point of its corridor's centre line beside PICO (from the wall
+  # pair, as RoomMouth's corridor_of_any_width reads it), and met again up to along_m along its
+  # corridor (within the Mapper's loop tolerance across it): a wide corridor's pair shows up
+  # only where PICO drives near its middle, so the same mouth is met up to ~1 m apart.
+  leave_room: &mouth {along_m: 1.2, angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
+  at_dead_mouth: *mouth
   away_from_crossing: {default_width_m: 1.0}
   crossing_unresolved: {default_width_m: 1.0}
   past_corridor_end: {default_width_m: 1.0}
@@ -136,6 +142,7 @@ states:
       front_turn_m: 0.6
       front_stop_m: 0.35         # ... but rounding the end of the followed wall (a mouth): only
       corner_behind_deg: 100.0   # this near (its nearest point behind the side, past this)
+      corner_hold_deg: 30.0      # ... until it is this much nearer ahead again
       turn_rps: 0.6
       axis_gain: 2.0
       raw_window_deg: 5.0        # a thin wall's end: the raw scan's running median (as Safety)
@@ -143,6 +150,9 @@ states:
       exit_beyond_m: 20.0        # the outside seen through a gap this wide: make for it first
       exit_min_deg: 8.0
       exit_gain: 1.5             # 1/s: ω = exit_gain · bearing of the gap's middle
+      exit_lane_m: 0.25          # ... where the lane to it is free this far either side (body
+      exit_look_m: 1.5           # and 5 cm) over this length; else for the nearest bearing up
+      exit_bend_deg: 60.0        # to this far away from the corner that cuts into it
     on_enter: [enter_room]
     during:  # the wall followed so far: all round it with no mouth is a pillar or an island
       - name: track_room
@@ -327,6 +337,18 @@ transitions:
       - {name: look_round_due, params: {camera: true, min_apart_m: 2.0}}
       - name: room_ahead_to_look
         params: {widths: 0.9, min_distance_m: 0.7, max_time_s: 15.0, default_width_m: 1.0}
+  # ... unless a wall pair of another width is there: a corridor wider (or narrower) than the
+  # remembered one after all (a corner into a 1.3 m corridor from a 0.8 m one, where Exit
+  # Crossing ended before the pair came in view): drive on in it, its width its own.
+  - name: OtherWidth
+    source: EnterCrossing
+    dest: Normal
+    conditions:
+      - name: crossing_unresolved
+        params: {widths: 1.3, min_distance_m: 1.0, max_time_s: 15.0}
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
+    before: [forget_crossing_depth, measure_width]
   - name: InRoom
     source: EnterCrossing
     dest: Room
@@ -478,6 +500,7 @@ transitions:
     conditions:
       - {name: came_from, params: {state: CrossRoom}}
       - clear_of_walls
+    before: [forget_room_track]  # a new wall: its track afresh (else Circling at once again)
   - name: SafeBack
     source: Safety
     dest: history

@@ -21,7 +21,7 @@ from pico_fsm.behaviour.conditions import (
     sees_open_space,
     situation_is,
 )
-from pico_fsm.behaviour.controllers import follow_wall, open_bearing
+from pico_fsm.behaviour.controllers import clear_bearing, follow_wall, lane_blocked, open_bearing
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.messages import Extrema, Percept, Pose, Situation
 
@@ -138,3 +138,40 @@ def test_room_makes_for_the_outside_seen_through_a_gap_before_following_on() -> 
     assert follow_wall(pico).angular_z > 0.3  # left, towards it, not along the right wall
     ranges[gap & (np.degrees(ANGLES) > 35.0)] = 3.0  # only 5°: a slit, not a way out
     assert open_bearing(pico, 20.0, 8.0) is None
+
+
+def test_room_bends_round_a_corner_that_cuts_the_lane_to_the_outside() -> None:
+    # The outside seen at 50-70° left past a wall end 0.4 m away at 75°: the straight line to
+    # the gap's middle (60°) passes 0.10 m from the corner (Safety, then lost in the room).
+    # PICO aims right of it, at the nearest bearing whose lane (0.25 m either side) is free.
+    pico = wall_view(right_m=0.4)
+    assert pico.percept is not None
+    ranges = pico.percept.ranges.copy()
+    deg = np.degrees(ANGLES)
+    ranges[(deg > 50.0) & (deg < 70.0)] = 30.0
+    ranges[np.abs(deg - 75.0) < 1.0] = 0.4  # the wall end
+    percept = Percept(0.0, Extrema((), ()), ranges, ANGLES, Pose(0.0, 0.0, 0.0))
+    assert lane_blocked(percept, math.radians(60.0), 0.25, 1.5) == 1.0  # on its left
+    aim = clear_bearing(percept, math.radians(60.0), 0.25, 1.5, 60.0)
+    assert aim == pytest.approx(math.radians(35.0))
+    assert clear_bearing(percept, math.radians(60.0), 0.25, 1.5, 10.0) is None
+    ranges[np.abs(deg - 75.0) < 1.0] = 3.0  # corner passed: the gap's middle itself
+    percept = Percept(0.0, Extrema((), ()), ranges, ANGLES, Pose(0.0, 0.0, 0.0))
+    assert clear_bearing(percept, math.radians(60.0), 0.25, 1.5, 60.0) == math.radians(60.0)
+
+
+def test_rounding_the_end_of_the_wall_is_held_while_pico_turns_round_it() -> None:
+    # The followed wall's end 0.45 m away at -95° (not yet behind corner_behind_deg, 100°) and
+    # a wall ahead at 0.5 m: an inner corner, PICO turns left on the spot. Rounding that end
+    # already (it was at -105° a tick ago, turning right brought it forward): on round it.
+    ranges = np.full(ANGLES.shape, 3.0)
+    deg = np.degrees(ANGLES)
+    ranges[np.abs(deg + 95.0) < 2.0] = 0.45
+    ranges[np.abs(deg) < 20.0] = 0.5
+    pico = Pico(percept=Percept(0.0, Extrema((), ()), ranges, ANGLES, Pose(0.0, 0.0, 0.0)))
+    assert follow_wall(pico).angular_z > 0.0 and not pico.memory.rounding
+    pico.memory.rounding = True
+    twist = follow_wall(pico)
+    assert twist.linear_x > 0.0 and twist.angular_z < 0.0 and pico.memory.rounding
+    forget_room_track(pico)
+    assert not pico.memory.rounding

@@ -106,3 +106,47 @@ def test_a_room_entered_again_by_a_loop_is_recognised_and_its_mouth_marked_4() -
     m.enter_room((4.05, 3.02))  # this corridor ends at the first room's mouth A: a loop
     assert len(m.loops) == 1 and m.loops[0].node_index == 2
     assert room.mouths[1].state == DEAD_END and room.mouths[2].state == CURRENT
+
+
+def test_a_wide_mouth_met_again_farther_along_its_corridor_is_the_same_mouth() -> None:
+    # A 1.5 m corridor leaves the room north: its wall pair shows where PICO drives near its
+    # middle, so PICO leaves by it at y 3.0 and, back in the room, meets it again at y 3.7.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 5.0), heading_rad=UP)
+    m.enter_room((4.0, 3.8), heading_rad=DOWN)
+    assert m.at_dead_mouth((4.05, 3.3), heading_rad=DOWN)  # driving back out: the same, dead
+    assert m.at_dead_mouth((4.05, 3.7), heading_rad=UP)  # round the walls again: still it
+    assert not m.at_dead_mouth((4.6, 3.7), heading_rad=UP)  # a parallel corridor beside it
+    assert not m.at_dead_mouth((4.6, 3.2), heading_rad=RIGHT)  # one leaving east there
+    m.mouth_along_m = 0.0  # without the along tolerance: 0.7 m away is another mouth
+    assert not m.at_dead_mouth((4.05, 3.7), heading_rad=UP)
+
+
+def test_a_crossing_already_popped_reached_again_by_another_mouth_turns_pico_back() -> None:
+    # The room's mouth at (4, 3) leads north to a left corner at (4, 5) and a dead end: the
+    # corner is popped, the mouth dead. A second mouth at (5, 3.5) joins the same corridor:
+    # PICO reaches the corner again, turns back there, and that mouth is dead too.
+    m = corridor_into_a_room()
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.arrive([3, 0, 0, 1], (4.0, 5.0), heading_rad=UP)
+    m.turned(m.choose())  # left
+    m.dead_end((2.0, 5.0), heading_rad=LEFT)
+    m.arrive([3, 1, 0, 0], (4.0, 5.0), heading_rad=RIGHT)
+    m.turned(m.choose())  # right: the way it came; the corner is popped
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    room = m._nodes[-1]
+    assert room.mouths[1].state == DEAD_END
+    m.leave_room((5.0, 3.5), heading_rad=UP)
+    depth = len(m.nodes)
+    m.arrive([3, 0, 0, 1], (4.1, 5.05), heading_rad=UP)  # the corner again
+    assert len(m.nodes) == depth and m.choose() == "back"
+    m.turned("back")
+    assert m.returning and room.mouths[2].state == DEAD_END
+    # A crossing whose openings differ from the popped one's is explored (a node misread).
+    m2 = corridor_into_a_room()
+    m2._done = list(m._done)
+    m2.leave_room((5.0, 3.5), heading_rad=UP)
+    m2.arrive([3, 1, 0, 1], (4.1, 5.05), heading_rad=UP)
+    assert len(m2.nodes) == 4 and m2.choose() == "right"

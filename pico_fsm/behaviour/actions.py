@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from pico_fsm.behaviour.compass import sample_drift, update_drift
-from pico_fsm.behaviour.controllers import nearest_in, pair_between_walls
+from pico_fsm.behaviour.controllers import corridor_middle_xy, nearest_in, pair_between_walls
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     corridor_state,
@@ -316,12 +316,23 @@ def enter_room(pico: Pico) -> None:
 
 
 @library.action("leave_room")
-def leave_room(pico: Pico) -> None:
-    """Out of the room into a corridor (a wall pair again): tell the Mapper which mouth."""
+def leave_room(
+    pico: Pico,
+    along_m: float = 1.2,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> None:
+    """Out of the room into a corridor (a wall pair again): tell the Mapper which mouth — the
+    point of its centre line beside PICO (``corridor_middle_xy``, with the wall pair's
+    parameters; PICO's own position without a pair). A mouth met again is the same one up to
+    ``along_m`` along its corridor (``pico_fsm.behaviour.rooms.mouth_distance``)."""
     mapper = pico.mapper
     if mapper is not None:
         xy, yaw = _odometry(pico)
-        mapper.leave_room(xy, heading_rad=yaw)
+        middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+        mapper.mouth_along_m = float(along_m)  # the YAML's, not the default
+        mapper.leave_room(middle or xy, heading_rad=yaw)
 
 
 @library.action("count")
@@ -382,7 +393,7 @@ def track_room(
 @library.action("forget_room_track")
 def forget_room_track(pico: Pico) -> None:
     """Start Room's track afresh (a new room, or a new wall after crossing to it)."""
-    pico.memory.room_track, pico.memory.circling = None, False
+    pico.memory.room_track, pico.memory.circling, pico.memory.rounding = None, False, False
 
 
 @library.action("set_turn")

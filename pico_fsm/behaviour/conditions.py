@@ -12,6 +12,7 @@ import numpy as np
 
 from pico_fsm.behaviour.controllers import (
     TURN_TARGET_RAD,
+    corridor_middle_xy,
     nearest_in,
     pair_between_walls,
     turn_target_error,
@@ -357,13 +358,23 @@ def returning_to_room(pico: Pico) -> bool:
 
 
 @library.condition("at_dead_mouth")
-def at_dead_mouth(pico: Pico) -> bool:
-    """PICO is at a mouth of the room it is in that led to dead ends only (odometry within the
-    Mapper's loop tolerance of it): no corridor to explore there."""
+def at_dead_mouth(
+    pico: Pico,
+    along_m: float = 1.2,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> bool:
+    """PICO is at a mouth of the room it is in that led to dead ends only: no corridor to
+    explore there. Matched as ``leave_room`` records mouths (its corridor's centre line beside
+    PICO within the Mapper's loop tolerance across, up to ``along_m`` along the corridor)."""
     mapper, p = pico.mapper, pico.percept
     if p is None or mapper is None:
         return False
-    return bool(mapper.at_dead_mouth((p.odometry.x, p.odometry.y)))
+    xy = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+    mapper.mouth_along_m = float(along_m)
+    at = xy or (p.odometry.x, p.odometry.y)
+    return bool(mapper.at_dead_mouth(at, heading_rad=p.odometry.yaw))
 
 
 @library.condition("circling")

@@ -39,7 +39,7 @@ from pico_fsm.behaviour.geometry import (
 )
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
-from pico_fsm.messages import STOP, Extremum, Twist
+from pico_fsm.messages import STOP, Extremum, Percept, Twist
 
 # The direction of each choice as a turn on the spot; "back" turns counter-clockwise.
 TURN_TARGET_RAD = {"ahead": 0.0, "left": HALF_PI, "right": -HALF_PI, "back": math.pi}
@@ -128,6 +128,21 @@ def pair_between_walls(
         width_tolerance,
         foot_span_deg,
     )
+
+
+def corridor_middle_xy(
+    pico: Pico, angle_tolerance_deg: float, max_distance_m: float, foot_span_deg: float
+) -> tuple[float, float] | None:
+    """The point of the corridor's centre line beside PICO (odometry), from the wall pair of any
+    width PICO is between (the seed's posFromMiddle = width/2 − d_right, square to PICO's
+    heading): where PICO is in a mouth, whichever side of it it drives on. None: no pair."""
+    pair = pair_between_walls(pico, angle_tolerance_deg, max_distance_m, 0.0, foot_span_deg)
+    if pair is None or pico.percept is None:
+        return None
+    _, offset, _ = corridor_state(pair[0], pair[1])
+    pose = pico.percept.odometry
+    # offset > 0: PICO is right of the middle; the middle lies that far to its left.
+    return pose.x - offset * math.sin(pose.yaw), pose.y + offset * math.cos(pose.yaw)
 
 
 def hold_axis(
@@ -434,6 +449,36 @@ def open_bearing(
     return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
 
 
+def lane_blocked(
+    percept: Percept, bearing_rad: float, half_width_m: float, length_m: float
+) -> float:
+    """The points seen in the lane ``half_width_m`` either side of the ray from PICO at
+    ``bearing_rad`` (its frame), up to ``length_m`` along it: 0.0 none, else +1.0 when most lie
+    left of the ray, -1.0 right."""
+    x, y = scan_points(percept)
+    c, s = math.cos(bearing_rad), math.sin(bearing_rad)
+    along, across = x * c + y * s, -x * s + y * c
+    inside = (along > 0.0) & (along < length_m) & (np.abs(across) < half_width_m)
+    if not inside.any():
+        return 0.0
+    return 1.0 if float(np.sum(np.sign(across[inside]))) >= 0.0 else -1.0
+
+
+def clear_bearing(
+    percept: Percept, bearing_rad: float, half_width_m: float, length_m: float, bend_deg: float
+) -> float | None:
+    """``bearing_rad`` if its lane (:func:`lane_blocked`) is free, else the nearest bearing up
+    to ``bend_deg`` away from what blocks it (5° steps) whose lane is; None if there is none."""
+    side = lane_blocked(percept, bearing_rad, half_width_m, length_m)
+    if side == 0.0:
+        return bearing_rad
+    for step in range(5, int(bend_deg) + 1, 5):
+        aim = bearing_rad - side * math.radians(step)
+        if lane_blocked(percept, aim, half_width_m, length_m) == 0.0:
+            return aim
+    return None
+
+
 @library.controller("follow_wall")
 def follow_wall(
     pico: Pico,
@@ -452,6 +497,7 @@ def follow_wall(
     front_turn_m: float = 0.6,
     front_stop_m: float = 0.35,
     corner_behind_deg: float = 100.0,
+    corner_hold_deg: float = 30.0,
     turn_rps: float = 0.6,
     axis_gain: float = 2.0,
     raw_window_deg: float = 5.0,
@@ -459,6 +505,9 @@ def follow_wall(
     exit_beyond_m: float = 20.0,
     exit_min_deg: float = 8.0,
     exit_gain: float = 1.5,
+    exit_lane_m: float = 0.25,
+    exit_look_m: float = 1.5,
+    exit_bend_deg: float = 60.0,
 ) -> Twist:
     """Room: follow the wall on ``side`` at ``distance_m`` (laser to wall), past every mouth.
 
@@ -467,13 +516,18 @@ def follow_wall(
     exponential decay ψ_desired = asin(βe/√(1+β²e²)). Round the end of the wall (a corridor's
     mouth) the nearest point slides backwards and the same law turns PICO round it, into the
     mouth, even with a wall ahead (a mouth in a room's corner) unless it is nearer than
-    ``front_stop_m``. Otherwise a wall ahead within ``front_turn_m`` (±``front_half_deg``): turn
-    on the spot away from the side (an inner corner of the room). No wall within
+    ``front_stop_m`` (held until the end is ``corner_hold_deg`` nearer ahead than
+    ``corner_behind_deg``). Otherwise a wall ahead within ``front_turn_m``
+    (±``front_half_deg``): turn on the spot away from the side (an inner corner of the room).
+    No wall within
     ``lost_beyond_m`` on that side (the middle of a room, the start): straight on along the maze
     axis until a wall comes up ahead. With a wall on the other side nearer than twice the
     distance (a narrow mouth), it keeps to the middle between the two. The outside seen through
     a gap — beams reading beyond ``exit_beyond_m`` over at least ``exit_min_deg`` — comes
-    first: it steers for the middle of that gap (ω = ``exit_gain`` · bearing).
+    first: it steers for the middle of that gap (ω = ``exit_gain`` · bearing) — where the lane
+    to it (``exit_lane_m`` either side, the first ``exit_look_m``) is free; where a corner cuts
+    into that lane, for the nearest bearing up to ``exit_bend_deg`` away from the corner whose
+    lane is free (past the corner first, then round it to the gap).
     """
     p = pico.percept
     if p is None:
@@ -489,12 +543,19 @@ def follow_wall(
     # The followed wall ends beside PICO (its nearest point behind the side, past
     # ``corner_behind_deg``): a mouth there, round the end into it, whatever lies ahead —
     # unless something is nearer ahead than ``front_stop_m``.
-    rounding = wall is not None and s * wall[0] > math.radians(corner_behind_deg)
+    # Held until the end has come corner_hold_deg nearer ahead than that: turning round it
+    # brings the end forward, and losing the rounding there turned PICO away from the mouth.
+    behind = corner_behind_deg - (corner_hold_deg if pico.memory.rounding else 0.0)
+    rounding = wall is not None and s * wall[0] > math.radians(behind)
+    pico.memory.rounding = rounding
     front = nearest_in(pico, -front_half_deg, front_half_deg, ranges)
     # The outside seen through a gap (the exit): make for it, whatever wall is followed.
     out = open_bearing(pico, exit_beyond_m, exit_min_deg, ranges)
     if out is not None and (front is None or front[1] >= front_stop_m):
-        return drive(exit_gain * out, speed_mps, max_angular_rps, slow_down)
+        aim = clear_bearing(p, out, exit_lane_m, exit_look_m, exit_bend_deg)
+        return drive(
+            exit_gain * (out if aim is None else aim), speed_mps, max_angular_rps, slow_down
+        )
     limit = front_stop_m if rounding else front_turn_m
     if front is not None and front[1] < limit:
         return Twist(linear_x=0.0, angular_z=-s * turn_rps)

@@ -151,6 +151,9 @@ class Mapper(RoomMapping):
         self._awaiting = True  # at the top node's centre, its turn not yet made
         self._returning = False  # driving back to the top node
         self._loop_uturn = False  # at a recognised crossing: must turn back
+        self._uturn_node: _Node | None = None  # ... this one
+        # Crossings popped with nothing left to explore: all beyond them led to dead ends.
+        self._done: list[_Node] = []
         self._room_pass = ""  # returning to a room, at a crossing on the way: the way on
         self._choice: str | None = None  # decided at the current crossing ...
         self._choice_by = ""  # ... by this strategy
@@ -239,6 +242,11 @@ class Mapper(RoomMapping):
         if closure is not None:
             self._close_loop(closure)
             return
+        done = [n.position if self._same_openings(n, arrival) else None for n in self._done]
+        revisit = find_revisit(xy, done, self.loop_tolerance_m)
+        if revisit is not None:
+            self._into_done(self._done[revisit.node_index])
+            return
         self._push(arrival, xy, back=CAME_FROM)
         log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
 
@@ -326,7 +334,7 @@ class Mapper(RoomMapping):
         # The crossing PICO is at now: the one a loop closed into, else the top node.
         if tuple(code[1:]) == (WALL, OPEN, WALL):
             return  # a straight corridor is not a node
-        node = self._nodes[self.loops[-1].node_index] if self._loop_uturn else self._nodes[-1]
+        node = self._uturn_node if self._loop_uturn and self._uturn_node else self._nodes[-1]
         if node.room:  # on the way back into a room: no crossing of the graph
             self.graph.through_room()
             return
@@ -337,16 +345,23 @@ class Mapper(RoomMapping):
         yaw; without it the last known heading): the graph gets the room's mouth."""
         top = self._nodes[-1] if self._nodes else None
         start = top is not None and len(self._nodes) == 1 and top.start and self._awaiting
-        super().enter_room(entry_xy)
         heading = self._heading if heading_rad is None else heading_index(heading_rad)
+        super().enter_room(entry_xy, heading)
         self.graph.enter_room(entry_xy, heading, self.loop_tolerance_m, start)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (see :meth:`RoomMapping.leave_room`) heading ``heading_rad``: the
         graph's passage on starts at the mouth."""
-        super().leave_room(mouth_xy)
         heading = self._heading if heading_rad is None else heading_index(heading_rad)
+        super().leave_room(mouth_xy, heading)
         self.graph.leave_room(mouth_xy, heading, self.loop_tolerance_m)
+
+    def at_dead_mouth(
+        self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None
+    ) -> bool:
+        """See :meth:`RoomMapping.at_dead_mouth`; ``heading_rad`` odometry yaw."""
+        heading = None if heading_rad is None else heading_index(heading_rad)
+        return super().at_dead_mouth(xy, tolerance_m, heading)
 
     def trace(self, xy: XY, sample_m: float = 0.25) -> None:
         """PICO is at ``xy`` in a room: the graph's room passage gets the point."""
@@ -416,6 +431,27 @@ class Mapper(RoomMapping):
             return False
         return math.dist(xy, top.position) > self.return_tolerance_m
 
+    def _same_openings(self, node: _Node, arrival: tuple[int, int, int, int]) -> bool:
+        # A crossing popped before, reached again by a loop: entered by one of its openings, and
+        # the openings seen are exactly the stored ones (a node recorded wrong is explored again).
+        entered = (self._heading + 2) % 4
+        seen = {entered} | {absolute(self._heading, s) for s in (1, 2, 3) if arrival[s] == OPEN}
+        return seen == {d for d in range(4) if node.cells[d] != WALL}
+
+    def _into_done(self, node: _Node) -> None:
+        # A loop into a crossing already popped: everything beyond it led to dead ends, and the
+        # way it was first reached by leads back along the path. The passage just driven is a
+        # dead end (for a room's mouth: that mouth); PICO turns back.
+        top = self._nodes[-1]
+        if top.room:
+            self.room_branch_dead(top)
+        else:
+            top.cells[top.behind()] = DEAD_END
+        self._loop_uturn, self._uturn_node = True, node
+        log.debug(
+            "mapper: back at the explored crossing %s: turn back, map %s", node.position, self.nodes
+        )
+
     def _could_close(self, index: int, arrival: tuple[int, int, int, int]) -> bool:
         # A loop closes into a known node only through one of its openings, and the openings
         # seen must match the stored ones (one misread allowed): a new crossing that merely lies
@@ -450,6 +486,7 @@ class Mapper(RoomMapping):
                 "mapper: loop into branch marked %d of %s", node.cells[entered], node.code()
             )
         self.loops.append(closure)
+        self._uturn_node = node
         if node is top:  # back where it left: carry on from here as if returned
             node.frame = self._heading
             self._awaiting, self._choice = True, None
@@ -460,6 +497,8 @@ class Mapper(RoomMapping):
     def _pop(self) -> None:
         popped = self._nodes.pop()
         log.debug("mapper: popped %s", popped.code())
+        if not popped.room and not popped.start and popped.position is not None:
+            self._done.append(popped)
         if self._nodes and self._nodes[-1].room:
             self.room_branch_dead(self._nodes[-1])
         elif self._nodes:

@@ -113,8 +113,13 @@ class CrossingMap(Protocol):
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of a room into the corridor at ``mouth_xy``, heading ``heading_rad``."""
 
-    def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
-        """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only."""
+    mouth_along_m: float  # a mouth met again matches up to this far along its corridor, m
+
+    def at_dead_mouth(
+        self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None
+    ) -> bool:
+        """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only
+        (PICO heading ``heading_rad``, odometry yaw: the mouth's axis)."""
 
     def trace(self, xy: XY, sample_m: float = 0.25) -> None:
         """PICO is at ``xy`` in a room (every tick there): what exploring drove across it."""

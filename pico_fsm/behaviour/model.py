@@ -44,6 +44,8 @@ class Memory:
     # Room's wall track (``track_room``: a point every sample) and whether it closed on itself.
     room_track: list[tuple[float, float]] | None = None
     circling: bool = False
+    # Room is rounding the end of its wall (``follow_wall``: held until the end is well ahead).
+    rounding: bool = False
     view_unusable_t: float | None = None  # last tick the laser's view was unusable, simulated s
     time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     # Arrow signs (pico_fsm.behaviour.signs): those that decided at a crossing (a key each, so

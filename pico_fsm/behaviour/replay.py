@@ -128,6 +128,7 @@ class ReplayPlan:
         self.final_map = codes
         self.loop_tolerance_m = float(loop_tolerance_m)
         self.return_tolerance_m = 0.5  # CrossingMap's; a replay never returns
+        self.mouth_along_m = 0.0  # CrossingMap's; a replay knows no dead mouths
         if not (graph is None or isinstance(graph, Mapping | MapGraph)):
             raise ValueError(f"mapped_graph: expected a dict, got {type(graph).__name__}")
         self.graph = MapGraph.from_dict(graph) if isinstance(graph, Mapping) else graph
@@ -290,7 +291,9 @@ class ReplayPlan:
     def trace(self, xy: XY, sample_m: float = 0.25) -> None:
         """A replay records no room passages."""
 
-    def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
+    def at_dead_mouth(
+        self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None
+    ) -> bool:
         return False  # a replay knows no dead mouths: its way has none
 
     def poses(self) -> list[list[float] | None]:

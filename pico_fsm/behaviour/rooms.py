@@ -45,13 +45,40 @@ class Mouth:
 
     xy: XY
     state: int  # CAME_FROM, CURRENT or DEAD_END
+    axis: int | None = None  # its corridor's axis: 0 along odometry's x, 1 along y; None unknown
 
 
-def nearest_mouth(mouths: list[Mouth], xy: XY, tolerance_m: float) -> int | None:
-    """The index of the mouth within ``tolerance_m`` of ``xy`` nearest to it, or None."""
+def mouth_distance(
+    mouth: Mouth, xy: XY, tolerance_m: float, axis: int | None, along_m: float
+) -> float:
+    """How far ``xy`` is from ``mouth``, in units where ``tolerance_m`` is a match.
+
+    Both on the same corridor axis (and ``along_m`` > ``tolerance_m``): the offset across the
+    axis counts in metres, the offset along it scaled by ``tolerance_m / along_m`` — where a
+    corridor pair shows up in a mouth depends on how far off its middle PICO drives (a wide
+    corridor's pair is only seen near its middle), so the same mouth is met up to ``along_m``
+    apart along its corridor, never far across it. Else the straight distance."""
+    dx, dy = xy[0] - mouth.xy[0], xy[1] - mouth.xy[1]
+    if axis is None or mouth.axis != axis or along_m <= tolerance_m:
+        return math.hypot(dx, dy)
+    along, across = (abs(dx), abs(dy)) if axis == 0 else (abs(dy), abs(dx))
+    if across > tolerance_m or along > along_m:
+        return math.inf
+    return math.hypot(across, along * tolerance_m / along_m)
+
+
+def nearest_mouth(
+    mouths: list[Mouth],
+    xy: XY,
+    tolerance_m: float,
+    axis: int | None = None,
+    along_m: float = 0.0,
+) -> int | None:
+    """The index of the mouth matching ``xy`` best (:func:`mouth_distance` within
+    ``tolerance_m``), or None."""
     best, best_d = None, tolerance_m
     for i, m in enumerate(mouths):
-        d = math.dist(m.xy, xy)
+        d = mouth_distance(m, xy, tolerance_m, axis, along_m)
         if d <= best_d:
             best, best_d = i, d
     return best
@@ -66,25 +93,34 @@ class RoomMapping:
     _awaiting: bool
     loops: list[LoopClosure]
     loop_tolerance_m: float
+    # A mouth met again is matched up to this far along its corridor (``mouth_distance``), m;
+    # the room's callables set it from the YAML (``leave_room``, ``at_dead_mouth``).
+    mouth_along_m: float = 0.0
 
     @property
     def returning_to_room(self) -> bool:
         """Driving back from a mouth that led to dead ends only, into the room on top."""
         return self._returning and bool(self._nodes) and self._nodes[-1].room
 
-    def at_dead_mouth(self, xy: XY, tolerance_m: float | None = None) -> bool:
+    def at_dead_mouth(
+        self, xy: XY, tolerance_m: float | None = None, heading: int | None = None
+    ) -> bool:
         """Whether ``xy`` lies at a mouth of the room on top that led to dead ends only (the
-        corridor just driven back out of: Room follows the wall on past it)."""
+        corridor just driven back out of: Room follows the wall on past it); ``heading`` (quarter
+        turns) the way PICO faces there, for the mouth's axis."""
         top = self._nodes[-1] if self._nodes else None
         if top is None or not top.room:
             return False
         tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
-        i = nearest_mouth(top.mouths, (float(xy[0]), float(xy[1])), tol)
+        axis = None if heading is None else heading % 2
+        i = nearest_mouth(top.mouths, (float(xy[0]), float(xy[1])), tol, axis, self.mouth_along_m)
         return i is not None and top.mouths[i].state == DEAD_END
 
-    def enter_room(self, entry_xy: XY) -> None:
-        """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended)."""
+    def enter_room(self, entry_xy: XY, heading: int | None = None) -> None:
+        """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended) heading
+        ``heading`` (quarter turns; the entry mouth's axis)."""
         entry = (float(entry_xy[0]), float(entry_xy[1]))
+        axis = None if heading is None else heading % 2
         top = self._nodes[-1] if self._nodes else None
         if top is not None and top.room:
             self._back_in_room(top)
@@ -98,29 +134,31 @@ class RoomMapping:
         if self._returning:
             log.warning("mapper: entered a room at %s while returning to a crossing", entry)
             self._returning = False
-        self._recognise_room(entry)
+        self._recognise_room(entry, axis)
         from pico_fsm.behaviour.mapper import _Node
 
-        room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=[Mouth(entry, CAME_FROM)])
+        room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=[Mouth(entry, CAME_FROM, axis)])
         self._nodes.append(room)
         self._awaiting = False
         log.debug("mapper: room entered at %s", entry)
 
-    def leave_room(self, mouth_xy: XY) -> None:
-        """Out of the room into the corridor at ``mouth_xy``: a new mouth is explored; by the
-        mouth it came in by, the room is done and popped (``_pop``: its branch becomes 4)."""
+    def leave_room(self, mouth_xy: XY, heading: int | None = None) -> None:
+        """Out of the room into the corridor at ``mouth_xy`` heading ``heading`` (quarter
+        turns): a new mouth is explored; by the mouth it came in by, the room is done and popped
+        (``_pop``: its branch becomes 4)."""
         top = self._nodes[-1] if self._nodes else None
         if top is None or not top.room:
             log.debug("mapper: left a room that is not on the path at %s", mouth_xy)
             return
         xy = (float(mouth_xy[0]), float(mouth_xy[1]))
-        i = nearest_mouth(top.mouths, xy, self.loop_tolerance_m)
+        axis = None if heading is None else heading % 2
+        i = nearest_mouth(top.mouths, xy, self.loop_tolerance_m, axis, self.mouth_along_m)
         if i is not None and top.mouths[i].state == CAME_FROM:
             log.debug("mapper: room left by the mouth it was entered by: done")
             self._pop()  # type: ignore[attr-defined]
             return
         if i is None:
-            top.mouths.append(Mouth(xy, CURRENT))
+            top.mouths.append(Mouth(xy, CURRENT, axis))
             i = len(top.mouths) - 1
         else:  # a mouth met before (the walls walked round again): explore it again
             top.mouths[i].state = CURRENT
@@ -145,12 +183,12 @@ class RoomMapping:
             del room.mouths[i]
             room.current_mouth = None
 
-    def _recognise_room(self, entry: XY) -> None:
+    def _recognise_room(self, entry: XY, axis: int | None = None) -> None:
         # A corridor that ends at a mouth of a room on the path: that room again (a loop).
         for index, node in enumerate(self._nodes):
             if not node.room:
                 continue
-            i = nearest_mouth(node.mouths, entry, self.loop_tolerance_m)
+            i = nearest_mouth(node.mouths, entry, self.loop_tolerance_m, axis, self.mouth_along_m)
             if i is None or node.mouths[i].state == CAME_FROM:
                 continue
             node.mouths[i].state = DEAD_END
