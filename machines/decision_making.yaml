@@ -43,10 +43,13 @@ states:
           return_tolerance_m: 0.5
           # Take an unexplored opening the laser sees open space through first (the exit): at
           # least open_space_fraction of the beams within ±open_space_sector_deg of it read
-          # beyond open_space_beyond_m (longer than any maze; the Hokuyo reaches 30 m).
+          # beyond open_space_beyond_m (longer than any maze; the Hokuyo reaches 30 m). Only the
+          # exit lets a beam out: a sector as narrow as the exit's gap seen from the crossing
+          # before it (a cell's gap 1.3 m away spans ±17°; ±25° missed it and PICO explored the
+          # other way first).
           prefer_open_space: true
           open_space_beyond_m: 20.0
-          open_space_sector_deg: 25.0
+          open_space_sector_deg: 12.0
           open_space_fraction: 0.9
           # Arrow signs (the camera on: --set robot.camera.enabled=true): then the way a sign
           # confirmed by the Vision node points, when it is one of the unexplored openings —

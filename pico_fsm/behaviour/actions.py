@@ -118,7 +118,7 @@ def choose_direction(
     return_tolerance_m: float = 0.5,
     prefer_open_space: bool = True,
     open_space_beyond_m: float = 20.0,
-    open_space_sector_deg: float = 25.0,
+    open_space_sector_deg: float = 12.0,
     open_space_fraction: float = 0.9,
     follow_signs: bool = True,
     sign_ahead_widths: float = 2.0,
