@@ -442,3 +442,12 @@ def test_a_preferred_unexplored_opening_wins_over_the_strategy() -> None:
     m2 = Mapper("right_first")
     m2.arrive([3, 1, 0, 1], (0.0, 2.0))
     assert m2.choose(prefer=["ahead"]) == "right"  # ahead is a wall: the strategy decides
+
+
+def test_open_space_through_several_openings_leaves_the_choice_among_them_to_the_strategy() -> None:
+    m = Mapper("left_first")
+    m.arrive([3, 1, 1, 1], (0.0, 2.0))
+    assert m.choose(prefer=["right", "ahead"]) == "ahead"  # left_first's first of those two
+    m2 = Mapper("right_first")
+    m2.arrive([3, 1, 1, 1], (0.0, 2.0))
+    assert m2.choose(prefer=["ahead", "left"]) == "ahead"

@@ -28,6 +28,9 @@ expect:
   exit_cell: [1, 0]
   no_contact: true
   time_limit_s: 90
+# Every arm ends open: the exit is seen through the one ahead (a cell away, ±16°), and
+# choose_direction would take it first (prefer_open_space). The turn is what is tested here.
 set:
+  - decision_making.states.AtCrossing.on_enter.choose_direction.params.prefer_open_space=false
   - robot.faults.wheel_slip.max_fraction=0.1
   - robot.noise.range_sigma_m=0.03

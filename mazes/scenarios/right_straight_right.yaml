@@ -19,6 +19,10 @@ maze:
     | ^ |
     o---o
 widths_m: [0.8, 1.0, 1.2]
+# Every arm ends open: the exit is seen through the one ahead (a cell away, ±16°), and
+# choose_direction would take it first (prefer_open_space). The turn is what is tested here.
+set:
+  - decision_making.states.AtCrossing.on_enter.choose_direction.params.prefer_open_space=false
 choice: right
 seeds: [0, 1, 2, 3, 4]
 expect:

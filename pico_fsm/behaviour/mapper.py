@@ -254,7 +254,7 @@ class Mapper(RoomMapping):
         """The direction to take at the current node: an unexplored opening, else back.
 
         An unexplored opening in ``prefer`` (e.g. one the laser sees open space through: the
-        exit) is taken before the strategy's choice."""
+        exit) is taken before the strategy's choice (of several, the strategy's among them)."""
         if self._loop_uturn:
             return "back"
         if self._room_pass:
@@ -267,8 +267,10 @@ class Mapper(RoomMapping):
         code = self._nodes[-1].code()
         options = [SLOTS[s] for s in (1, 2, 3) if code[s] == OPEN]
         preferred = [d for d in options if d in prefer]
-        if preferred:
+        if len(preferred) == 1:
             choice = preferred[0]
+        elif preferred:  # open space through more than one: the strategy among those
+            choice = self._strategy(name).choose(preferred)
         elif options:
             choice = self._strategy(name).choose(options)
         else:  # backtracking: the way it first came
