@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pico_fsm.config import Doc, Override, build, load_yaml, parse_override
-from pico_fsm.errors import InputError
+from pico_fsm.errors import InputError, Location
 from pico_fsm.messages import Pose
 from pico_fsm.paths import MACHINES_DIR, SCENARIOS_DIR
 from pico_fsm.sim.maze import Maze
@@ -120,6 +120,9 @@ class Scenario:
     library: tuple[str, ...] = ()
     file: str = field(default="", metadata={"internal": True})
     grid_at: tuple[int, int] = field(default=(1, 1), metadata={"internal": True})
+    # Where the overrides the scenario makes are written: its choice, then each set: entry.
+    choice_at: tuple[int, int] = field(default=(0, 0), metadata={"internal": True})
+    set_at: tuple[tuple[int, int], ...] = field(default=(), metadata={"internal": True})
 
 
 @dataclass(frozen=True)
@@ -171,7 +174,13 @@ def load_scenario(path: str | Path) -> Scenario:
     if not isinstance(doc.data, dict):
         raise doc.error((), "a scenario is a mapping with name, maze and expect")
     scenario = build(Scenario, doc)
-    scenario = replace(scenario, file=str(path), grid_at=grid_location(doc, ("maze", "grid")))
+    scenario = replace(
+        scenario,
+        file=str(path),
+        grid_at=grid_location(doc, ("maze", "grid")),
+        choice_at=doc.where(("choice",)).line_col,
+        set_at=tuple(doc.where(("set", i)).line_col for i in range(len(scenario.set))),
+    )
     from pico_fsm.fsm.libraries import LibraryError, load_library
 
     for i, ref in enumerate(scenario.library):  # blamed here, not on --library at run time
@@ -401,8 +410,31 @@ def overrides_for(case: Case) -> list[Override]:
     if not sc.sensors.dust:
         texts.append("robot.noise.dust_probability=0.0")
     if sc.choice is not None:
-        texts.append(f"{STRATEGY_KEY}={STRATEGY_FOR_CHOICE[sc.choice]}")
+        texts.append(_choice_override(sc.choice))
     return [parse_override(t) for t in (*texts, *sc.set)]
+
+
+def _choice_override(choice: Choice) -> str:
+    return f"{STRATEGY_KEY}={STRATEGY_FOR_CHOICE[choice]}"
+
+
+def _blamed_on_scenario(scenario: Scenario, exc: InputError) -> InputError:
+    """An override the scenario makes (its ``choice``, a ``set:`` entry) that the machine run
+    has no place for (``--machine``, the scenario's ``machine:``): blamed on the scenario's line
+    that makes it, not on a ``--set`` the user never typed."""
+    if exc.location.file != "--set":
+        return exc
+    made: list[tuple[str, tuple[int, int], str]] = [
+        (text, at, "set:") for text, at in zip(scenario.set, scenario.set_at, strict=False)
+    ]
+    if scenario.choice is not None:
+        what = f"choice: {scenario.choice} sets the strategy of AtCrossing's choose_direction;"
+        made.insert(0, (_choice_override(scenario.choice), scenario.choice_at, what))
+    for text, (line, col), what in made:
+        if exc.message.startswith(f"'{text}'"):
+            where = Location(scenario.file or scenario.name, line, col)
+            return InputError(where, f"{what} the machine run has no place for it: {exc.message}")
+    return exc
 
 
 def run_case(
@@ -419,13 +451,16 @@ def run_case(
     maze = maze_for(sc, case.width_m)  # its spawn is the marker: the centre line to judge by
     width = start_width(sc, case.width_m, maze.spawn)
     started = replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
-    session = Session.build(
-        started,
-        seed=case.seed,
-        overrides=[*overrides_for(case), *extra],
-        machine=machine or machine_of(sc),
-        libraries=[*libraries_of(sc), *libraries],
-    )
+    try:
+        session = Session.build(
+            started,
+            seed=case.seed,
+            overrides=[*overrides_for(case), *extra],
+            machine=machine or machine_of(sc),
+            libraries=[*libraries_of(sc), *libraries],
+        )
+    except InputError as exc:
+        raise _blamed_on_scenario(sc, exc) from None
     episode = run_episode(session)
     failures = judge(case, maze, episode)
     detected = episode.crossings[0]["type"] if episode.crossings else None

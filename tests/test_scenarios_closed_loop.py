@@ -82,3 +82,36 @@ def test_a_failing_expectation_fails_the_command(tmp_path, capsys) -> None:
     )
     assert main(["scenarios", str(wrong), "--seeds", "1"]) == 1
     assert "detected dead_end, expected t_crossing" in capsys.readouterr().out
+
+
+def test_a_choice_the_machine_has_no_place_for_is_blamed_on_the_scenarios_line(
+    tmp_path, capsys
+) -> None:
+    # A machine of the user's own without AtCrossing's choose_direction: the scenario's
+    # `choice:` (an override the user never typed as --set) cannot apply — its line says so.
+    import shutil
+
+    from pico_fsm.paths import MACHINES_DIR
+
+    machines = tmp_path / "machines"
+    shutil.copytree(MACHINES_DIR, machines)
+    root = machines / "decision_making.yaml"
+    text = root.read_text()
+    assert "      - name: choose_direction\n" in text
+    root.write_text(
+        text.replace("      - name: choose_direction\n", "      - name: record_crossing\n")
+    )
+    scenario = SCENARIOS_DIR / "t_crossing_left.yaml"
+    line = scenario.read_text().splitlines().index("choice: left") + 1
+    assert main(["scenarios", str(scenario), "--machine", str(root), "--seeds", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"pico-fsm: {scenario}:{line}:") and "\n" not in err
+    assert "choice: left" in err and "no element 'choose_direction'" in err
+    # a `set:` entry of the scenario likewise, at its own line
+    mine = tmp_path / "mine.yaml"
+    key = "decision_making.states.AtCrossing.on_enter.choose_direction.params.loop_tolerance_m"
+    mine.write_text(scenario.read_text().replace("choice: left\n", f"set:\n  - {key}=0.4\n"))
+    line = mine.read_text().splitlines().index(f"  - {key}=0.4") + 1
+    assert main(["scenarios", str(mine), "--machine", str(root), "--seeds", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"pico-fsm: {mine}:{line}:") and "set:" in err
