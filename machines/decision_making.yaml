@@ -152,42 +152,20 @@ transitions:
   # (with dropouts every Safety near a crossing made a phantom node in the Mapper).
   - name: LaserBlind
     source: [DriveSafe_Normal, DriveSafe_EnterCrossing, DriveSafe_ExitCrossing, DriveSafe_Room,
-             DriveSafe_RoomTurn, DriveSafe_CrossRoom, Exit]
+             DriveSafe_RoomTurn, DriveSafe_CrossRoom, DriveSafe_ToMouth, DriveSafe_RoomLook,
+             DriveSafe_ToSign, DriveSafe_SignTurn, DriveSafe_SignLane, Exit]
     dest: Blind
     conditions: [view_unusable]
-  - name: SeeingEnter
-    source: Blind
-    dest: DriveSafe_EnterCrossing
-    conditions: [{name: came_from, params: {state: DriveSafe_EnterCrossing}}]
-    unless: [view_unusable]
-  - name: SeeingExit
-    source: Blind
-    dest: DriveSafe_ExitCrossing
-    conditions: [{name: came_from, params: {state: DriveSafe_ExitCrossing}}]
-    unless: [view_unusable]
-  - name: SeeingRoom
-    source: Blind
-    dest: DriveSafe_Room
-    conditions: [{name: came_from, params: {state: DriveSafe_Room}}]
-    unless: [view_unusable]
-  - name: SeeingCrossRoom
-    source: Blind
-    dest: DriveSafe_CrossRoom
-    conditions: [{name: came_from, params: {state: DriveSafe_CrossRoom}}]
-    unless: [view_unusable]
-  - name: SeeingMouth
-    source: Blind
-    dest: DriveSafe_ToMouth
-    conditions: [{name: came_from, params: {state: DriveSafe_ToMouth}}]
-    unless: [view_unusable]
   - name: SeeingOut
     source: Blind
     dest: Exit
     conditions: [{name: came_from, params: {state: Exit}}]
     unless: [view_unusable]
-  - name: Seeing  # from Normal or a room's turn: Normal sorts it out
+  # Back in the Drive Safe state Blind interrupted (its shallow history: the child left last),
+  # as it was: a turn away from an island goes on (Circling set it), a room's wall track too.
+  - name: Seeing
     source: Blind
-    dest: DriveSafe
+    dest: DriveSafe.history
     unless: [view_unusable]
 
   - name: OpenSpace

@@ -157,9 +157,6 @@ states:
       angular_speed_rps: 0.8
       min_angular_rps: 0.25
       slow_within_deg: 25.0
-    on_enter:
-      - {name: set_turn, params: {direction: left}}  # away from Room's side (right)
-      - start_turn
     during: [trace_room]
 
   - name: CrossRoom
@@ -443,6 +440,9 @@ transitions:
     source: Room
     dest: RoomTurn
     conditions: [circling]
+    before:  # here, not on entering RoomTurn: back from Blind, the turn goes on as it was
+      - {name: set_turn, params: {direction: left}}  # away from Room's side (right)
+      - start_turn
   - name: TurnedAway
     source: RoomTurn
     dest: CrossRoom

@@ -331,3 +331,21 @@ def test_a_room_explored_along_its_wall_is_replayed_straight_across(tmp_path, ca
     assert "DriveSafe_ToMouth" not in explored["states_visited"]
     # the wall followed round the room and into the dead end: 11 m; straight across: 3.4 m
     assert replayed["exploration_ratio"] <= 1.1 < 2 * 1.1 < explored["exploration_ratio"]
+
+
+def test_a_replay_across_a_room_stops_blind_in_to_mouth_and_goes_on_there(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    # Dropouts in one scan of twenty: ToMouth stops in Blind like every Drive Safe state and
+    # resumes by Drive Safe's history, still across the room (not along its wall again).
+    maze = tmp_path / "room.yaml"
+    body = "".join(f"  {line}\n" for line in ROOM_GRID.splitlines())
+    maze.write_text(f"name: room\ncell_size_m: 1.0\nwall_thickness_m: 0.1\ngrid: |\n{body}")
+    faults = ("--set", "robot.faults.dropouts.probability=0.05")
+    code, explored = _run_json(capsys, str(maze), "--out", str(tmp_path / "explore"), *faults)
+    assert code == 0 and explored["solved"] and not explored["collisions"]
+    summary = str(tmp_path / "explore" / "summary.json")
+    code, replayed = _run_json(capsys, str(maze), "--replay", summary, *faults)
+    assert code == 0 and replayed["solved"] and not replayed["collisions"]
+    states = replayed["states_visited"]
+    around = [states[i - 1 : i + 2] for i, s in enumerate(states) if s == "Blind"]
+    assert ["DriveSafe_ToMouth", "Blind", "DriveSafe_ToMouth"] in around
+    assert replayed["exploration_ratio"] <= 1.2

@@ -115,3 +115,18 @@ def test_laser_blind_never_interrupts_safety_so_safety_returns_to_what_it_interr
 
     assert goes_blind(("DriveSafe", "ExitCrossing")) and goes_blind(("Exit",))
     assert not goes_blind(("DriveSafe", "Safety"))
+
+
+def test_every_drive_safe_state_but_safety_stops_blind_and_resumes_by_history() -> None:
+    # A state added to Drive Safe without LaserBlind would drive on what it cannot see; Blind
+    # goes back by Drive Safe's history, so no per-state return can be missing either.
+    from pico_fsm.fsm.loader import load_machine
+    from pico_fsm.paths import MACHINES_DIR
+
+    spec = load_machine(MACHINES_DIR / "decision_making.yaml")
+    leaves = [c.path for c in spec.children_of(("DriveSafe",)) if c.name != "Safety"]
+    assert len(leaves) >= 11
+    for leaf in leaves:
+        assert any(t.dest == ("Blind",) for t in spec.transitions_for_leaf(leaf)), leaf
+    back = [t for t in spec.transitions_for_leaf(("Blind",)) if t.dest == ("DriveSafe",)]
+    assert [t.history for t in back] == [True]
