@@ -93,6 +93,17 @@ class Sensors:
 
 
 @dataclass(frozen=True)
+class ReplayExpect:
+    """A second run on the same maze and seed that drives the shortest way over the first
+    run's mapped graph, no exploration (``pico-fsm run --replay``): it must get out by the same
+    exit, without contact as the first run must, through ``states`` in order, driving at most
+    ``max_ratio`` × the maze's shortest path."""
+
+    states: tuple[str, ...] = ()
+    max_ratio: float | None = field(default=None, metadata={"min": 1.0})
+
+
+@dataclass(frozen=True)
 class Expect:
     crossing: str | None = None
     states: tuple[str, ...] = ()  # a subsequence of the states visited, in order
@@ -100,6 +111,7 @@ class Expect:
     no_contact: bool = True
     time_limit_s: float = field(default=60.0, metadata={"min": 0.1, "max": 3600.0})
     centring: Centring | None = None
+    replay: ReplayExpect | None = None  # also replay the way found (the case runs twice)
 
 
 @dataclass(frozen=True)
@@ -148,7 +160,8 @@ class CaseResult:
     sim_time_s: float
     collisions: int
     min_clearance_m: float | None
-    transitions_fired: dict[str, int]
+    transitions_fired: dict[str, int]  # both runs' counts with a replay
+    replay_states: list[str] | None = None
 
     def row(self) -> dict[str, Any]:
         return {
@@ -163,6 +176,7 @@ class CaseResult:
             "min_clearance_m": self.min_clearance_m,
             "states": self.states,
             "failures": self.failures,
+            **({} if self.replay_states is None else {"replay_states": self.replay_states}),
         }
 
 
@@ -273,8 +287,13 @@ def _check_scales(doc: Doc, scenario: Scenario) -> None:
 
 
 def _check_states(doc: Doc, scenario: Scenario) -> None:
-    """Expected states must exist in the bundled machines (did-you-mean on a typo)."""
-    if not scenario.expect.states:
+    """Expected states (of the run and of its replay) must exist in the machine run
+    (did-you-mean on a typo)."""
+    replay = scenario.expect.replay
+    lists: dict[tuple[str, ...], tuple[str, ...]] = {("expect", "states"): scenario.expect.states}
+    if replay is not None:
+        lists[("expect", "replay", "states")] = replay.states
+    if not any(lists.values()):
         return
     from pico_fsm.config import did_you_mean
     from pico_fsm.fsm.loader import load_machine
@@ -282,11 +301,10 @@ def _check_states(doc: Doc, scenario: Scenario) -> None:
     root = machine_of(scenario) or MACHINES_DIR / "decision_making.yaml"
     spec = load_machine(root, (), libraries_of(scenario))
     names = [s.full_name for s in spec.iter_states()]
-    for i, state in enumerate(scenario.expect.states):
-        if state not in names:
-            raise doc.error(
-                ("expect", "states", i), f"unknown state '{state}'{did_you_mean(state, names)}"
-            )
+    for key, states in lists.items():
+        for i, state in enumerate(states):
+            if state not in names:
+                raise doc.error((*key, i), f"unknown state '{state}'{did_you_mean(state, names)}")
 
 
 def machine_of(scenario: Scenario) -> Path | None:
@@ -451,18 +469,37 @@ def run_case(
     maze = maze_for(sc, case.width_m)  # its spawn is the marker: the centre line to judge by
     width = start_width(sc, case.width_m, maze.spawn)
     started = replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
-    try:
-        session = Session.build(
-            started,
-            seed=case.seed,
-            overrides=[*overrides_for(case), *extra],
-            machine=machine or machine_of(sc),
-            libraries=[*libraries_of(sc), *libraries],
-        )
-    except InputError as exc:
-        raise _blamed_on_scenario(sc, exc) from None
-    episode = run_episode(session)
+
+    def session(**replay: Any) -> Session:
+        try:
+            return Session.build(
+                started,
+                seed=case.seed,
+                overrides=[*overrides_for(case), *extra],
+                machine=machine or machine_of(sc),
+                libraries=[*libraries_of(sc), *libraries],
+                **replay,
+            )
+        except InputError as exc:
+            raise _blamed_on_scenario(sc, exc) from None
+
+    episode = run_episode(session())
     failures = judge(case, maze, episode)
+    fired = dict(episode.transitions_fired)
+    replay_states = None
+    if sc.expect.replay is not None and episode.solved:
+        summary = episode.summary()
+        replayed = run_episode(
+            session(
+                replay=summary["final_map"],
+                replay_poses=summary.get("final_map_poses"),
+                replay_graph=summary.get("mapped_graph"),
+            )
+        )
+        failures += [f"replay: {f}" for f in judge_replay(case, maze, replayed)]
+        for k, v in replayed.transitions_fired.items():
+            fired[k] = fired.get(k, 0) + v
+        replay_states = replayed.states_visited
     detected = episode.crossings[0]["type"] if episode.crossings else None
     result = CaseResult(
         case=case,
@@ -475,7 +512,8 @@ def run_case(
         min_clearance_m=round(episode.min_clearance_m, 4)
         if math.isfinite(episode.min_clearance_m)
         else None,
-        transitions_fired=episode.transitions_fired,
+        transitions_fired=fired,
+        replay_states=replay_states,
     )
     return result, episode
 
@@ -505,6 +543,34 @@ def judge(case: Case, maze: Maze, episode: Any) -> list[str]:
     if ex.centring is not None:
         out.extend(_judge_centring(ex.centring, maze, episode))
     return out
+
+
+def judge_replay(case: Case, maze: Maze, replayed: Any) -> list[str]:
+    """What went wrong in the replay of a case that got out (``expect.replay``)."""
+    ex = case.scenario.expect
+    want = ex.replay or ReplayExpect()
+    out = judge(
+        replace(case, scenario=replace(case.scenario, expect=_replay_expect(ex))), maze, replayed
+    )
+    if not replayed.solved and ex.exit_cell is None:
+        out.append(f"did not leave the maze ({replayed.reason}, t={replayed.sim_time_s:.1f} s)")
+    if want.states and not _is_subsequence(want.states, replayed.states_visited):
+        out.append(f"states {replayed.states_visited} do not contain {list(want.states)} in order")
+    ratio = replayed.exploration_ratio
+    if (
+        want.max_ratio is not None
+        and replayed.solved
+        and ratio is not None
+        and ratio > want.max_ratio
+    ):
+        out.append(f"drove {ratio:.2f} × the shortest way, over {want.max_ratio}")
+    return out
+
+
+def _replay_expect(ex: Expect) -> Expect:
+    # The first run's exit and contact expectations; its crossing, states and centring are
+    # exploring's own.
+    return Expect(exit_cell=ex.exit_cell, no_contact=ex.no_contact, time_limit_s=ex.time_limit_s)
 
 
 def _is_subsequence(wanted: Iterable[str], seen: list[str]) -> bool:

@@ -306,3 +306,21 @@ def test_scenario_scale_errors_point_at_the_key(
     with pytest.raises(InputError, match=message) as info:
         load_scenario(p)
     assert (info.value.location.file, info.value.location.line) == (str(p), line)
+
+
+@pytest.mark.parametrize(
+    ("expect", "typo"),
+    [
+        ("expect:\n  states: [DriveSafe_Normal, DriveSafe_Rom]\n", "DriveSafe_Rom"),
+        ("expect:\n  replay:\n    states: [DriveSafe_ToMout]\n", "DriveSafe_ToMout"),
+    ],
+)
+def test_an_expected_state_the_machine_has_not_is_blamed_at_its_line(
+    tmp_path: Path, expect: str, typo: str
+) -> None:
+    p = _scenario_file(tmp_path, "")
+    p.write_text(p.read_text().replace("expect: {no_contact: true}\n", expect))
+    with pytest.raises(InputError, match=f"unknown state '{typo}' \\(did you mean") as info:
+        load_scenario(p)
+    lines = p.read_text().splitlines()
+    assert info.value.location.line == next(i for i, t in enumerate(lines, 1) if typo in t)

@@ -115,3 +115,18 @@ def test_a_choice_the_machine_has_no_place_for_is_blamed_on_the_scenarios_line(
     assert main(["scenarios", str(mine), "--machine", str(root), "--seeds", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"pico-fsm: {mine}:{line}:") and "set:" in err
+
+
+def test_a_replay_expectation_the_replay_does_not_meet_fails_the_case(tmp_path, capsys) -> None:
+    text = (SCENARIOS_DIR / "room_two_openings_one_dead_end.yaml").read_text()
+    assert "DriveSafe_ToMouth, DriveSafe_Normal]" in text
+    wrong = tmp_path / "wrong.yaml"
+    wrong.write_text(
+        text.replace(
+            "DriveSafe_ToMouth, DriveSafe_Normal]", "DriveSafe_ToMouth, DriveSafe_RoomTurn]"
+        ).replace("widths_m: [0.8, 1.0, 1.2]", "widths_m: [1.0]")
+    )
+    assert main(["scenarios", str(wrong), "--seeds", "1", "--json"]) == 1
+    (row,) = json.loads(capsys.readouterr().out)["results"]
+    assert row["replay_states"][:3] == ["DriveSafe_Normal", "DriveSafe_Room", "DriveSafe_ToMouth"]
+    assert [f[:8] for f in row["failures"]] == ["replay: "] and "RoomTurn" in row["failures"][0]
