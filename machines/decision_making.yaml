@@ -59,6 +59,13 @@ states:
           sign_behind_widths: 1.2
           sign_lateral_widths: 0.8
           sign_axis_tolerance_deg: 30.0
+      # For the mapped graph (a replay's shortest way): how far each opening reads free along
+      # its maze axis (the nearest beam within ±window_deg). Two crossings the views show a way
+      # between — one straight down an opening of the other, within lateral_m of its line, or
+      # round a corner where two openings' views meet — are linked if the view reaches within
+      # short_m of the far crossing (the corner), the link at most max_link_m long.
+      - name: record_view
+        params: {window_deg: 2.0, lateral_m: 0.35, short_m: 0.15, max_link_m: 6.0}
 
   - name: Turning
     description: Drive message 0 — turn on the spot towards the chosen opening.

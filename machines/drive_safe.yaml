@@ -351,7 +351,7 @@ transitions:
     source: ToMouth
     dest: Normal
     conditions:
-      - {name: at_mouth, params: {past_m: -0.3, max_off_m: 0.4}}
+      - {name: at_mouth, params: {past_m: -0.3, max_off_m: 0.4, max_heading_deg: 45.0}}
       - name: corridor_of_any_width
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
     before: [leave_room, measure_width, forget_crossing_depth]
@@ -359,7 +359,7 @@ transitions:
     source: ToMouth
     dest: Normal
     conditions:
-      - {name: past_mouth, params: {past_m: 0.3, max_off_m: 0.5}}
+      - {name: past_mouth, params: {past_m: 0.3, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
   # Not there in good time (a pillar in the way, odometry drifted): along the wall after all.
   - name: ShortcutFailed

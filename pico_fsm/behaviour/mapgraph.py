@@ -73,6 +73,8 @@ class GraphNode:
     start: bool = False
     room: int | None = None  # the room this node is a mouth (or the spawn) of
     out: int | None = None  # a mouth: the heading its corridor leaves the room by
+    seen: dict[int, float] = field(default_factory=dict)  # direction -> free depth seen, m
+    only_seen: bool = False  # a corner the laser showed where two seen corridors meet
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,7 @@ class Edge:
     enters: int  # the heading PICO arrived at ``b`` with
     length_m: float
     via_room: bool = False  # it crossed a room: not a passage a replay can drive as one
+    seen: bool = False  # not driven: the laser showed it free from its ends (:meth:`see`)
 
 
 @dataclass(frozen=True)
@@ -200,6 +203,7 @@ class MapGraph:
         self.passages: dict[frozenset[int], RoomPassage] = {}
         self._track: list[XY] | None = None  # driven in the room since ...
         self._track_from: int | None = None  # ... this node
+        self._tolerance_m = 0.5  # the last tolerance an event was given: a node on a track
 
     @property
     def edges(self) -> list[Edge]:
@@ -227,6 +231,11 @@ class MapGraph:
             if self.nodes[START].xy is None and at is not None:
                 self.nodes[START].xy = (float(at[0]), float(at[1]))
         self.nodes[node].open |= seen
+        self.nodes[node].only_seen = False
+        self._tolerance_m = tolerance_m
+        if node == len(self.nodes) - 1 and self.nodes[node].xy is not None:  # a new crossing
+            for passage in list(self.passages.values()):
+                self._track_link(passage, node)
         dep, self._departure, self._at = self._departure, None, node
         if dep is not None:
             self._add_passage(dep, node, heading)
@@ -313,6 +322,7 @@ class MapGraph:
         room = self._in_room
         if room is None:
             return -1
+        self._tolerance_m = tolerance_m
         xy = (float(at[0]), float(at[1]))
         node = self._mouth_at(xy, heading % 4, room, tolerance_m)
         if node is None:
@@ -321,6 +331,35 @@ class MapGraph:
         self._in_room, self._last_room, self._at = None, room, None
         self._departure = _Departure(node, heading % 4)
         return node
+
+    def see(
+        self,
+        node: int,
+        depths: Mapping[int, float],
+        from_xy: XY,
+        lateral_m: float = 0.35,
+        short_m: float = 0.15,
+        max_link_m: float = 6.0,
+    ) -> None:
+        """At crossing ``node`` the laser, at ``from_xy``, shows the way free ``depths[d]``
+        metres along absolute direction ``d``. Each opening keeps the longest depth seen from
+        the node's position; passages the laser shows between this node and another that
+        exploring did not drive become seen edges (:meth:`_infer_seen`): straight, along an
+        opening of one to an opening of the other facing it, or round a corner where two such
+        openings' views meet (a node of its own, ``only_seen``). A view must reach to within
+        ``short_m`` of the far node (or the corner), a node lie within ``lateral_m`` of the
+        line, a link be at most ``max_link_m`` long."""
+        n = self.nodes[node]
+        if n.xy is None or n.room is not None or n.only_seen:
+            return
+        for d, depth in depths.items():
+            if d % 4 in n.open:
+                from_node = depth + _along((from_xy[0] - n.xy[0], from_xy[1] - n.xy[1]), d)
+                n.seen[d % 4] = max(n.seen.get(d % 4, 0.0), from_node)
+        for other in range(len(self.nodes)):
+            if other != node:
+                self._infer_seen(node, other, lateral_m, short_m, max_link_m)
+                self._infer_seen(other, node, lateral_m, short_m, max_link_m)
 
     def exit_at(self, xy: XY, heading: int | None = None) -> None:
         """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge. Out of a
@@ -390,6 +429,12 @@ class MapGraph:
                     **({"start": True} if n.start else {}),
                     **({"room": n.room} if n.room is not None else {}),
                     **({"out": n.out} if n.out is not None else {}),
+                    **(
+                        {"seen": {str(d): round(v, 3) for d, v in sorted(n.seen.items())}}
+                        if n.seen
+                        else {}
+                    ),
+                    **({"only_seen": True} if n.only_seen else {}),
                 }
                 for n in self.nodes
             ],
@@ -401,6 +446,7 @@ class MapGraph:
                     "enters": e.enters,
                     "length_m": round(e.length_m, 3),
                     **({"via_room": True} if e.via_room else {}),
+                    **({"seen": True} if e.seen else {}),
                 }
                 for e in self._edges.values()
             ],
@@ -441,6 +487,8 @@ class MapGraph:
                     bool(n.get("start")),
                     _room(n.get("room")),
                     None if n.get("out") is None else _heading(n["out"]),
+                    {_heading(int(d)): _depth(v) for d, v in n.get("seen", {}).items()},
+                    bool(n.get("only_seen")),
                 )
                 for n in data["nodes"]
             ]
@@ -451,7 +499,9 @@ class MapGraph:
             for e in data["edges"]:
                 a, b = _index(e["from"], len(nodes)), _index(e["to"], len(nodes))
                 leaves, enters = _heading(e["leaves"]), _heading(e["enters"])
-                edge = Edge(a, leaves, b, enters, _length(e), bool(e.get("via_room")))
+                edge = Edge(
+                    a, leaves, b, enters, _length(e), bool(e.get("via_room")), bool(e.get("seen"))
+                )
                 g._edges[_key(edge.a, edge.leaves, edge.b, edge.enters)] = edge
             for r in data.get("room_passages", ()):
                 a, b = _index(r["from"], len(nodes)), _index(r["to"], len(nodes))
@@ -468,6 +518,83 @@ class MapGraph:
         return g
 
     # -- internals -------------------------------------------------------------------------
+
+    def _driven(self, node: int, heading: int) -> bool:
+        # Whether a passage (driven or seen) leaves ``node`` by ``heading``.
+        return any(
+            (e.a == node and e.leaves == heading)
+            or (e.b == node and _opposite(e.enters) == heading)
+            for e in self._edges.values()
+        )
+
+    def _crossing(self, i: int) -> bool:
+        n = self.nodes[i]
+        return n.xy is not None and n.room is None and not n.only_seen
+
+    def _on_line(self, a: XY, d: int, length: float, lateral_m: float, skip: set[int]) -> bool:
+        # Whether a crossing lies on the stretch of ``length`` from ``a`` along ``d``.
+        for i, n in enumerate(self.nodes):
+            if i in skip or n.xy is None:
+                continue
+            rel = (n.xy[0] - a[0], n.xy[1] - a[1])
+            if 0.0 < _along(rel, d) < length and abs(_along(rel, d + 1)) <= lateral_m:
+                return True
+        return False
+
+    def _infer_seen(
+        self, a: int, b: int, lateral_m: float, short_m: float, max_link_m: float
+    ) -> None:
+        # Seen passages from a's openings to b (see :meth:`see`).
+        if not (self._crossing(a) and self._crossing(b)):
+            return
+        na, nb = self.nodes[a], self.nodes[b]
+        assert na.xy is not None and nb.xy is not None
+        rel = (nb.xy[0] - na.xy[0], nb.xy[1] - na.xy[1])
+        for d, depth in list(na.seen.items()):
+            if self._driven(a, d):
+                continue
+            along, across = _along(rel, d), _along(rel, d + 1)
+            back = _opposite(d)
+            if (  # straight on to b, its opening facing a
+                back in nb.open
+                and abs(across) <= lateral_m
+                and lateral_m < along <= max_link_m
+                and max(depth, nb.seen.get(back, 0.0)) >= along - short_m
+                and not self._driven(b, back)
+                and not self._on_line(na.xy, d, along, lateral_m, {a, b})
+            ):
+                self._add_seen(a, d, b, d, along)
+                continue
+            for turn in (d + 1) % 4, (d + 3) % 4:  # b's opening whose view meets a's
+                toward = _opposite(turn)  # b's opening towards a's line
+                if toward not in nb.seen or self._driven(b, toward):
+                    continue
+                t = along  # a to the corner along d ...
+                s = _along(rel, turn)  # ... and the corner to b along turn
+                corner = (na.xy[0] + t * _unit(d)[0], na.xy[1] + t * _unit(d)[1])
+                if not (
+                    t > lateral_m
+                    and s > lateral_m
+                    and t + s <= max_link_m
+                    and depth >= t - short_m
+                    and nb.seen[toward] >= s - short_m
+                    and not any(
+                        n.xy is not None and math.dist(n.xy, corner) <= lateral_m
+                        for n in self.nodes
+                    )
+                    and not self._on_line(na.xy, d, t, lateral_m, {a, b})
+                    and not self._on_line(nb.xy, toward, s, lateral_m, {a, b})
+                ):
+                    continue
+                self.nodes.append(GraphNode(corner, {_opposite(d), turn}, only_seen=True))
+                c = len(self.nodes) - 1
+                self._add_seen(a, d, c, d, t)
+                self._add_seen(c, turn, b, turn, s)
+
+    def _add_seen(self, a: int, leaves: int, b: int, enters: int, length: float) -> None:
+        key = _key(a, leaves, b, enters)
+        if key not in self._edges:
+            self._edges[key] = Edge(a, leaves, b, enters, length, seen=True)
 
     def _node_at(self, at: XY | None, heading: int, seen: set[int], tolerance_m: float) -> int:
         if at is None:
@@ -543,6 +670,32 @@ class MapGraph:
         known = self.passages.get(key)
         if known is None or length < known.length_m:
             self.passages[key] = RoomPassage(start, node, points, length)
+            for other in range(len(self.nodes)):
+                self._track_link(self.passages[key], other)
+
+    def _track_link(self, passage: RoomPassage, node: int) -> None:
+        # A crossing within tolerance of a room passage's track, away from both its ends,
+        # was passed on it (a room's edge PICO followed through a crossing): passages from
+        # both ends to it, along the track.
+        n = self.nodes[node]
+        if not self._crossing(node) or node in (passage.a, passage.b) or n.xy is None:
+            return
+        track = passage.track
+        gaps = [math.dist(p, q) for p, q in zip(track, track[1:], strict=False)]
+        k = min(range(len(track)), key=lambda i: math.dist(track[i], n.xy))  # type: ignore[arg-type]
+        near, before = math.dist(track[k], n.xy), sum(gaps[:k])
+        after = sum(gaps[k:])
+        tol = self._tolerance_m
+        if near > tol or before < tol or after < tol:
+            return
+        for end, points, length in (
+            (passage.a, (*track[: k + 1], n.xy), before + near),
+            (passage.b, (*reversed(track[k:]), n.xy), after + near),
+        ):
+            key = frozenset({end, node})
+            known = self.passages.get(key)
+            if known is None or length < known.length_m:
+                self.passages[key] = RoomPassage(end, node, points, length)
 
     def _new_room(self) -> int:
         self._rooms += 1
@@ -563,6 +716,17 @@ class MapGraph:
             and math.dist(xy, n.xy) <= tolerance_m
         ]
         return min(near)[1] if near else None
+
+
+def _unit(heading: int) -> XY:
+    angle = (heading % 4) * 0.5 * math.pi
+    return (round(math.cos(angle)), round(math.sin(angle)))
+
+
+def _along(rel: XY, heading: int) -> float:
+    """The component of ``rel`` along absolute direction ``heading`` (quarter turns)."""
+    u = _unit(heading)
+    return rel[0] * u[0] + rel[1] * u[1]
 
 
 def _key(a: int, leaves: int, b: int, enters: int) -> frozenset[tuple[int, int]]:
@@ -600,6 +764,13 @@ def _index(value: Any, n: int) -> int:
     if not isinstance(value, int) or not 0 <= value < n:
         raise ValueError(f"mapped_graph: node index {value!r} is not one of its {n} nodes")
     return value
+
+
+def _depth(value: Any) -> float:
+    depth = float(value)
+    if not depth >= 0.0:
+        raise ValueError(f"mapped_graph: a seen depth must be >= 0 m, got {depth}")
+    return depth
 
 
 def _length(entry: Mapping[str, Any]) -> float:

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -148,6 +148,7 @@ class Mapper(RoomMapping):
         cells[absolute(self._heading, SLOT["ahead"])] = OPEN
         xy = None if start_xy is None else (float(start_xy[0]), float(start_xy[1]))
         self._nodes: list[_Node] = [_Node(cells, self._heading, xy, start=True)]
+        self._graph_node: int | None = None  # the graph's node last arrived at (None: none)
         self._awaiting = True  # at the top node's centre, its turn not yet made
         self._returning = False  # driving back to the top node
         self._loop_uturn = False  # at a recognised crossing: must turn back
@@ -196,7 +197,16 @@ class Mapper(RoomMapping):
     ) -> None:
         """At a crossing centre: push the node, or recognise the one returned to or revisited."""
         self._arrive(code, position_xy, heading_rad)
+        self._graph_node = None
         self._graph_arrive(code)
+
+    def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
+        """The laser at the crossing just arrived at shows the way free ``depths[d]`` m along
+        absolute direction ``d``: the graph keeps it (:meth:`MapGraph.see`, ``params``)."""
+        node = self._graph_node
+        xy = None if node is None else self.graph.nodes[node].xy
+        if node is not None and xy is not None and math.dist(xy, from_xy) <= self.loop_tolerance_m:
+            self.graph.see(node, depths, from_xy, **params)
 
     def _arrive(
         self,
@@ -330,7 +340,9 @@ class Mapper(RoomMapping):
         if node.room:  # on the way back into a room: no crossing of the graph
             self.graph.through_room()
             return
-        self.graph.arrive(node.position, self._heading, code, node.start, self.loop_tolerance_m)
+        self._graph_node = self.graph.arrive(
+            node.position, self._heading, code, node.start, self.loop_tolerance_m
+        )
 
     def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
         """In a room (see :meth:`RoomMapping.enter_room`), heading ``heading_rad`` (odometry

@@ -15,7 +15,7 @@ Directions are absolute quarter turns counter-clockwise of the odometry frame's 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Protocol
 
 from pico_fsm.behaviour.loops import XY, LoopClosure
@@ -91,6 +91,10 @@ class CrossingMap(Protocol):
         heading_rad: float | None = None,
     ) -> None:
         """PICO is at a crossing centre and sees ``code`` (``[3, right, ahead, left]``)."""
+
+    def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
+        """At the crossing just arrived at, the laser shows the way free ``depths[d]`` m along
+        absolute direction ``d`` (quarter turns), seen from ``from_xy``."""
 
     def choose(self, strategy: str | None = None, *, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the crossing arrived at (the same until the next arrive)."""

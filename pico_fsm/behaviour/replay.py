@@ -48,6 +48,7 @@ class RoomTarget:
     reached: int = 0
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
+    mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
 
     @property
     def entry_xy(self) -> XY:
@@ -197,6 +198,9 @@ class ReplayPlan:
             xy = (float(position_xy[0]), float(position_xy[1]))
             self._arrived_at = (xy, heading_index(heading_rad))
         self._current = None
+
+    def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
+        """A replay maps nothing."""
 
     def choose(
         self,
@@ -404,9 +408,13 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
             if passage is not None:
                 points = passage.from_(a)
                 track.extend(points[1:] if track and points[0] == track[-1] else points)
-        if len(track) < 2 or last.out is None:
+        if len(track) < 2:
             continue
         entry = None if first.out is None else (first.out + 2) % 4
         order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
-        out.append(RoomTarget(tuple(track), entry, last.out, order=order))
+        # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
+        heading = c.out if last.out is None else last.out
+        out.append(
+            RoomTarget(tuple(track), entry, heading, order=order, mouth=last.out is not None)
+        )
     return out

@@ -94,6 +94,7 @@ def drive_to_mouth(
     xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
     out_axis = _axis(target.out, pico)
     mouth = target.xy
+    approach_m = approach_m if target.mouth else 0.0  # a crossing: turn there
     front = (mouth[0] - approach_m * math.cos(out_axis), mouth[1] - approach_m * math.sin(out_axis))
     track = np.array([*target.track[:-1], front, mouth], dtype=float)
     last = len(track) - 1
@@ -138,30 +139,39 @@ def room_shortcut(pico: Pico) -> bool:
     return pico.mapper is not None and pico.mapper.room_target is not None
 
 
-def _mouth_offsets(pico: Pico) -> tuple[float, float] | None:
+def _mouth_offsets(pico: Pico, max_heading_deg: float) -> tuple[float, float] | None:
     # (along, across) of PICO on the replay's mouth's line, once the track is driven up to the
-    # point in front of the mouth (None: not yet, or no mouth to make for).
+    # point in front of the mouth and PICO heads within max_heading_deg of its corridor (None:
+    # not yet, or no mouth to make for).
     target = pico.mapper.room_target if pico.mapper is not None else None
     p = pico.percept
     if target is None or p is None or target.reached < len(target.track) - 1:
         return None
-    return line_offsets((p.odometry.x, p.odometry.y), target.xy, _axis(target.out, pico))
+    axis = _axis(target.out, pico)
+    if abs(wrap_angle(p.odometry.yaw - axis)) > math.radians(max_heading_deg):
+        return None
+    return line_offsets((p.odometry.x, p.odometry.y), target.xy, axis)
 
 
 @library.condition("at_mouth")
-def at_mouth(pico: Pico, past_m: float = -0.3, max_off_m: float = 0.4) -> bool:
+def at_mouth(
+    pico: Pico, past_m: float = -0.3, max_off_m: float = 0.4, max_heading_deg: float = 45.0
+) -> bool:
     """PICO is at the replay's mouth: the track driven up to it, at least ``past_m`` past it
-    along its corridor (negative: before it) and within ``max_off_m`` of its centre line —
-    near where exploring left the room into the corridor."""
-    at = _mouth_offsets(pico)
+    along its corridor (negative: before it), within ``max_off_m`` of its centre line and
+    ``max_heading_deg`` of its heading — near where exploring left the room into the corridor."""
+    at = _mouth_offsets(pico, max_heading_deg)
     return at is not None and at[0] >= past_m and abs(at[1]) <= max_off_m
 
 
 @library.condition("past_mouth")
-def past_mouth(pico: Pico, past_m: float = 0.3, max_off_m: float = 0.5) -> bool:
+def past_mouth(
+    pico: Pico, past_m: float = 0.3, max_off_m: float = 0.5, max_heading_deg: float = 45.0
+) -> bool:
     """PICO is ``past_m`` or more beyond the replay's mouth (the track driven up to it), within
-    ``max_off_m`` of its centre line: in its corridor."""
-    at = _mouth_offsets(pico)
+    ``max_off_m`` of its centre line and ``max_heading_deg`` of its heading: in its corridor
+    (a crossing passed on the room's track: leaving it the way the plan goes)."""
+    at = _mouth_offsets(pico, max_heading_deg)
     return at is not None and at[0] >= past_m and abs(at[1]) <= max_off_m
 
 
