@@ -132,6 +132,7 @@ class RoomCrossing:
     out: int
 
 
+ROOM_PAD_M = 0.3  # a room reaches this far beyond where PICO drove in it (a seen edge avoids it)
 ACROSS = -1  # a Hop's heading across a room (left by / arrived with): no corridor
 
 
@@ -647,15 +648,49 @@ class MapGraph:
     def _links(self) -> dict[int, list[tuple[int, int, int, float, bool]]]:
         # node -> (heading left by, other node, heading arrived with, length, via a room)
         links: dict[int, list[tuple[int, int, int, float, bool]]] = {}
+        rooms = self._room_boxes()
         for e in self._edges.values():
-            links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m, e.via_room))
+            # a seen edge through a room (known by now) is no corridor a replay can drive
+            off = e.via_room or (e.seen and self._through_room(e, rooms))
+            links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m, off))
             links.setdefault(e.b, []).append(
-                (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m, e.via_room)
+                (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m, off)
             )
         for r in self.passages.values():  # across a room, along what exploring drove
             links.setdefault(r.a, []).append((ACROSS, r.b, ACROSS, r.length_m, False))
             links.setdefault(r.b, []).append((ACROSS, r.a, ACROSS, r.length_m, False))
         return links
+
+    def _room_boxes(self, pad_m: float = ROOM_PAD_M) -> list[tuple[float, float, float, float]]:
+        # Per room: the box round its nodes and the tracks driven in it, ``pad_m`` wider.
+        points: dict[int, list[XY]] = {}
+        for n in self.nodes:
+            if n.room is not None and n.xy is not None:
+                points.setdefault(n.room, []).append(n.xy)
+        for r in self.passages.values():
+            room = (
+                self.nodes[r.a].room if self.nodes[r.a].room is not None else self.nodes[r.b].room
+            )
+            if room is not None:
+                points.setdefault(room, []).extend(r.track)
+        return [
+            (
+                min(x for x, _ in pts) - pad_m,
+                min(y for _, y in pts) - pad_m,
+                max(x for x, _ in pts) + pad_m,
+                max(y for _, y in pts) + pad_m,
+            )
+            for pts in points.values()
+        ]
+
+    def _through_room(self, e: Edge, boxes: list[tuple[float, float, float, float]]) -> bool:
+        a, b = self.nodes[e.a].xy, self.nodes[e.b].xy
+        if a is None or b is None:
+            return False
+        lo_x, hi_x, lo_y, hi_y = min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])
+        return any(
+            lo_x <= x1 and x0 <= hi_x and lo_y <= y1 and y0 <= hi_y for x0, y0, x1, y1 in boxes
+        )
 
     def _end_passage(self, node: int, xy: XY) -> None:
         # Out of the room at ``node``: what was driven since entering is a passage (the shorter

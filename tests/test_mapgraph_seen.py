@@ -1,0 +1,110 @@
+"""Passages exploring saw but did not drive: the laser's views down a crossing's openings link it
+to crossings the views show a way to (``MapGraph.see``), and a crossing passed on a room's track
+is reachable along that track. A replay's shortest way takes them."""
+
+from __future__ import annotations
+
+import pytest
+from test_mapper_walk import E, N, S, W
+
+from pico_fsm.behaviour.mapgraph import MapGraph
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.replay import ReplayPlan
+
+
+def _hops(g: MapGraph) -> list[tuple[tuple[float, float] | None, int]]:
+    way = g.shortest_way()
+    assert way is not None
+    return [(g.nodes[h.node].xy, h.leaves) for h in way.hops[1:]]
+
+
+def _round_the_block(east_view_m: float, west_view_m: float) -> MapGraph:
+    # A (0, 2) opens east and north; exploring goes north round a block, C (0, 4), D (3, 4), to
+    # B (3, 2), which opens west (towards A) and south (the exit).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: east_view_m, N: 2.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 4.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 4.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 2.0), S, [3, 1, 1, 0])
+    g.see(b, {W: west_view_m, S: 1.5}, (3.0, 2.0))
+    g.leave(S)
+    g.exit_at((3.0, 0.0))
+    return g
+
+
+def test_a_crossing_seen_straight_down_an_opening_is_linked_and_the_way_takes_it() -> None:
+    g = _round_the_block(east_view_m=3.4, west_view_m=3.4)
+    seen = [e for e in g.edges if e.seen]
+    assert len(seen) == 1 and seen[0].length_m == pytest.approx(3.0)
+    assert _hops(g) == [((0.0, 2.0), E), ((3.0, 2.0), S)]
+
+
+def test_a_view_that_ends_before_the_far_crossing_links_nothing() -> None:
+    g = _round_the_block(east_view_m=1.2, west_view_m=1.4)  # a wall between A and B
+    assert not any(e.seen for e in g.edges)
+    assert _hops(g) == [((0.0, 2.0), N), ((0.0, 4.0), E), ((3.0, 4.0), S), ((3.0, 2.0), S)]
+
+
+def test_views_meeting_round_a_corner_link_through_a_corner_node() -> None:
+    # A (0, 2) sees east 3.4 m; exploring goes north to C (0, 6), east to D (3, 6), south to
+    # B (3, 4), which sees south 2.3 m and is left west to the exit. The views meet at (3, 2).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: 3.4, N: 4.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 6.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 6.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 4.0), S, [3, 1, 1, 0])
+    g.see(b, {W: 0.5, S: 2.3}, (3.0, 4.1))  # seen from 0.1 m before the node
+    g.leave(W)
+    g.exit_at((2.0, 4.0))
+    corners = [n for n in g.nodes if n.only_seen]
+    assert len(corners) == 1 and corners[0].xy == pytest.approx((3.0, 2.0))
+    assert g.nodes[b].seen[S] == pytest.approx(2.2)
+    assert _hops(g) == [((0.0, 2.0), E), ((3.0, 2.0), N), ((3.0, 4.0), W)]
+    back = MapGraph.from_dict(g.to_dict())
+    assert back.shortest_way() == g.shortest_way()
+    assert [n.only_seen for n in back.nodes] == [n.only_seen for n in g.nodes]
+
+
+def test_a_view_is_kept_only_for_the_crossing_just_arrived_at() -> None:
+    m = Mapper("right_first", loop_tolerance_m=0.5)
+    m.arrive([3, 1, 1, 0], (0.0, 2.0), heading_rad=1.5708)
+    m.see({E: 2.0}, (0.05, 2.0))
+    m.see({N: 9.0}, (0.0, 3.0))  # not where the crossing is: ignored
+    node = next(n for n in m.graph.nodes if n.xy == (0.0, 2.0))
+    assert node.seen == {E: pytest.approx(2.05)}
+
+
+def test_a_crossing_passed_on_a_room_track_is_reached_along_it() -> None:
+    # PICO spawns in a room at (0, 0), follows its wall north to a mouth at (0, 3), and later
+    # comes to a crossing at (0.1, 1.5), right beside the track, that it leaves west to the exit.
+    g = MapGraph((0.0, 0.0), start_heading=N)
+    g.enter_room((0.0, 0.0), N, start=True)
+    for y in (0.5, 1.0, 1.5, 2.0, 2.5):
+        g.trace((0.0, y))
+    mouth = g.leave_room((0.0, 3.0), N)
+    x = g.arrive((0.1, 1.5), W, [3, 0, 1, 0])
+    g.leave(W)
+    g.exit_at((-1.0, 1.5))
+    assert g.passages[frozenset({0, x})].length_m == pytest.approx(1.6)
+    assert g.passages[frozenset({mouth, x})].length_m == pytest.approx(1.6)
+    plan = ReplayPlan([], graph=g.to_dict())
+    assert len(plan.rooms) == 1
+    target = plan.rooms[0]
+    assert not target.mouth and target.out == W and target.xy == (0.1, 1.5)
+    assert target.track[0] == (0.0, 0.0)
+
+
+def test_a_seen_passage_through_a_room_is_on_no_way() -> None:
+    stored = _round_the_block(east_view_m=3.4, west_view_m=3.4).to_dict()
+    stored["nodes"].append({"xy": [1.5, 2.2], "open": [1], "room": 0, "out": 1})  # a mouth on it
+    g = MapGraph.from_dict(stored)
+    assert any(e.seen for e in g.edges)
+    assert _hops(g) == [((0.0, 2.0), N), ((0.0, 4.0), E), ((3.0, 4.0), S), ((3.0, 2.0), S)]
