@@ -4,12 +4,18 @@ is reachable along that track. A replay's shortest way takes them."""
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 from test_mapper_walk import E, N, S, W
 
 from pico_fsm.behaviour.mapgraph import MapGraph
 from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.replay import ReplayPlan
+from pico_fsm.behaviour.views import axis_depths
+from pico_fsm.messages import Extrema, Percept, Pose
 
 
 def _hops(g: MapGraph) -> list[tuple[tuple[float, float] | None, int]]:
@@ -108,3 +114,17 @@ def test_a_seen_passage_through_a_room_is_on_no_way() -> None:
     g = MapGraph.from_dict(stored)
     assert any(e.seen for e in g.edges)
     assert _hops(g) == [((0.0, 2.0), N), ((0.0, 4.0), E), ((3.0, 4.0), S), ((3.0, 2.0), S)]
+
+
+def test_the_view_down_each_maze_axis_is_its_nearest_beam_and_none_behind() -> None:
+    angles = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
+    ranges = np.full(angles.size, 4.0)
+    ranges[np.abs(angles - 0.5 * math.pi) < math.radians(1.0)] = 1.5  # a wall 1.5 m left
+    ranges[np.abs(angles) < math.radians(3.0)] = 2.5  # 2.5 m ahead (wider than the window)
+    pose = Pose(0.0, 0.0, 0.5 * math.pi)  # heading north: ahead north, left west
+    pico = Pico(percept=Percept(0.0, Extrema((), ()), ranges, angles, pose))
+    assert axis_depths(pico, window_deg=2.0) == {
+        E: pytest.approx(4.0),
+        N: pytest.approx(2.5),
+        W: pytest.approx(1.5),
+    }  # south, behind, is out of the laser's view
