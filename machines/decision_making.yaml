@@ -224,6 +224,14 @@ transitions:
     dest: AtCrossing
     conditions: [at_crossing_centre]
 
+  # Replaying: the way turns at a node exploring only saw (a crossing it drove through
+  # uncounted, a corner two views met at): turn within reach_m of it, a centre found or not.
+  - name: PlannedTurn
+    source: [DriveSafe_Normal, DriveSafe_EnterCrossing]
+    dest: Turning
+    conditions: [{name: planned_turn, params: {reach_m: 0.25}}]
+    before: [mark_crossing, {name: take_planned_turn, params: {reach_m: 0.25}}]
+
   - name: GoAhead
     source: AtCrossing
     dest: DriveSafe_ExitCrossing

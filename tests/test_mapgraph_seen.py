@@ -128,3 +128,32 @@ def test_the_view_down_each_maze_axis_is_its_nearest_beam_and_none_behind() -> N
         N: pytest.approx(2.5),
         W: pytest.approx(1.5),
     }  # south, behind, is out of the laser's view
+
+
+def test_a_view_meeting_a_corridor_driven_across_it_splits_it_at_a_node_only_seen() -> None:
+    # Along the top corridor from D (4, 4) west to C (0, 4), exploring passed a T at (2, 4)
+    # without stopping; it came down from C to A (0, 2), east to B (2, 2), whose view north
+    # reaches the top corridor. The exit is off B's east.
+    g = MapGraph(start_heading=W)
+    g.arrive((4.0, 4.0), W, [3, 0, 1, 0])  # D, heading west
+    g.leave(W)
+    g.arrive((0.0, 4.0), W, [3, 0, 0, 1])  # C: a left corner
+    g.leave(S)
+    g.arrive((0.0, 2.0), S, [3, 0, 0, 1])  # A: a left corner
+    g.leave(E)
+    b = g.arrive((2.0, 2.0), E, [3, 0, 1, 1])  # B: ahead east, left north
+    g.see(b, {N: 2.4, E: 3.0}, (2.0, 2.0))
+    g.leave(E)
+    g.exit_at((3.0, 2.0))
+    split = [i for i, n in enumerate(g.nodes) if n.only_seen]
+    assert len(split) == 1 and g.nodes[split[0]].xy == pytest.approx((2.0, 4.0))
+    assert _hops(g) == [((4.0, 4.0), W), ((2.0, 4.0), S), ((2.0, 2.0), E)]
+    way = g.shortest_way()
+    assert way is not None and way.length_m == pytest.approx(2.0 + 2.0 + 1.0)
+    # A replay turns there by position, a crossing centre found or not.
+    plan = ReplayPlan([], graph=g.to_dict())
+    assert plan.turn_due((2.5, 4.0), math.pi, reach_m=0.25) is None  # not there yet
+    due = plan.turn_due((2.1, 4.0), math.pi, reach_m=0.25)
+    assert due is not None and due[1] == "left"  # heading west, south is its left
+    plan.take_turn(due[0])
+    assert plan.turn_due((2.0, 4.0), -0.5 * math.pi, reach_m=0.25) is None  # done

@@ -205,6 +205,7 @@ class MapGraph:
         self._track: list[XY] | None = None  # driven in the room since ...
         self._track_from: int | None = None  # ... this node
         self._tolerance_m = 0.5  # the last tolerance an event was given: a node on a track
+        self._view_params: tuple[float, float, float] | None = None  # the last see's
 
     @property
     def edges(self) -> list[Edge]:
@@ -357,10 +358,14 @@ class MapGraph:
             if d % 4 in n.open:
                 from_node = depth + _along((from_xy[0] - n.xy[0], from_xy[1] - n.xy[1]), d)
                 n.seen[d % 4] = max(n.seen.get(d % 4, 0.0), from_node)
+        self._view_params = (lateral_m, short_m, max_link_m)
         for other in range(len(self.nodes)):
             if other != node:
                 self._infer_seen(node, other, lateral_m, short_m, max_link_m)
                 self._infer_seen(other, node, lateral_m, short_m, max_link_m)
+        for d in list(n.seen):
+            for edge in list(self._edges.values()):
+                self._view_meets_edge(node, d, edge)
 
     def exit_at(self, xy: XY, heading: int | None = None) -> None:
         """PICO got out at ``xy`` (odometry) on the passage it drives: the exit edge. Out of a
@@ -644,6 +649,55 @@ class MapGraph:
         if known is None or (known.via_room and not via_room):  # driven without a room: keep
             length = passage_length_m(self.nodes[a].xy, self.nodes[b].xy, leaves == enters)
             self._edges[key] = Edge(a, leaves, b, enters, length, via_room)
+            if self._view_params is not None:  # a view seen before may meet it
+                for i, n in enumerate(list(self.nodes)):
+                    for d in list(n.seen):
+                        if key in self._edges:
+                            self._view_meets_edge(i, d, self._edges[key])
+
+    def _view_meets_edge(self, a: int, d: int, e: Edge) -> None:
+        # A's view along d meets the middle of a straight passage driven across it: the
+        # passage passed a crossing there (driven through uncounted), a node of its own now,
+        # and the view a seen edge to it.
+        assert self._view_params is not None
+        lateral_m, short_m, max_link_m = self._view_params
+        na, xa, xb = self.nodes[a], self.nodes[e.a].xy, self.nodes[e.b].xy
+        h = e.leaves
+        if (
+            na.xy is None
+            or xa is None
+            or xb is None
+            or not self._crossing(a)
+            or a in (e.a, e.b)
+            or e.seen
+            or e.via_room
+            or e.enters != h
+            or h % 2 == d % 2
+            or self._driven(a, d)
+        ):
+            return
+        t = 0.5 * (
+            _along((xa[0] - na.xy[0], xa[1] - na.xy[1]), d)
+            + _along((xb[0] - na.xy[0], xb[1] - na.xy[1]), d)
+        )
+        q = (na.xy[0] + t * _unit(d)[0], na.xy[1] + t * _unit(d)[1])
+        before = _along((q[0] - xa[0], q[1] - xa[1]), h)
+        after = _along((xb[0] - q[0], xb[1] - q[1]), h)
+        if not (
+            lateral_m < t <= max_link_m
+            and na.seen[d] >= t - short_m
+            and before > lateral_m
+            and after > lateral_m
+            and not self._on_line(na.xy, d, t, lateral_m, {a})
+            and not any(n.xy is not None and math.dist(n.xy, q) <= lateral_m for n in self.nodes)
+        ):
+            return
+        del self._edges[_key(e.a, e.leaves, e.b, e.enters)]
+        self.nodes.append(GraphNode(q, {h, _opposite(h), _opposite(d)}, only_seen=True))
+        c = len(self.nodes) - 1
+        self._edges[_key(e.a, h, c, h)] = Edge(e.a, h, c, h, before)
+        self._edges[_key(c, h, e.b, h)] = Edge(c, h, e.b, h, after)
+        self._add_seen(a, d, c, d, t)
 
     def _links(self) -> dict[int, list[tuple[int, int, int, float, bool]]]:
         # node -> (heading left by, other node, heading arrived with, length, via a room)

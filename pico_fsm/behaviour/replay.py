@@ -249,6 +249,28 @@ class ReplayPlan:
             )
         return self._take(ReplayStep(direction, self._by_position[i].step.openings))
 
+    def turn_due(self, xy: XY, heading_rad: float, reach_m: float) -> tuple[int, str] | None:
+        """(step, direction) of the way's next turn at a node only seen (where exploring drove
+        through a crossing uncounted, which a replay may not stop at either) when PICO, heading
+        ``heading_rad``, is within ``reach_m`` of it; None: none."""
+        if self._by_position is None:
+            return None
+        heading = heading_index(heading_rad)
+        for i, p in enumerate(self._by_position):
+            if i in self._used or not p.by_position or math.dist(xy, p.xy) > reach_m:
+                continue
+            direction = SLOTS[(p.taken - heading - 2) % 4]
+            if direction != "ahead":
+                return i, direction
+        return None
+
+    def take_turn(self, step: int) -> None:
+        """The turn of ``turn_due`` is being made."""
+        assert self._by_position is not None
+        self._used.add(step)
+        self._next = len(self._used)
+        self._progress = max(self._progress, self._by_position[step].order)
+
     def _take(self, step: ReplayStep) -> str:
         if self._arrived is not None:
             self._current = step
@@ -348,6 +370,7 @@ class _PositionedStep:
     taken: int  # the absolute direction (quarter turns) the solution left by
     step: ReplayStep
     order: int = 0  # its hop on the way
+    by_position: bool = False  # a node only seen (exploring drove through it uncounted)
 
 
 def _positioned_steps(
@@ -383,7 +406,8 @@ def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
         direction = SLOTS[(hop.leaves - came) % 4]
         openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
         step = ReplayStep(direction, openings)
-        out.append(_PositionedStep(node.xy, hop.leaves, step, way.hops.index(hop)))
+        order = way.hops.index(hop)
+        out.append(_PositionedStep(node.xy, hop.leaves, step, order, node.only_seen))
     return out
 
 

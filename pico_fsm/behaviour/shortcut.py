@@ -30,9 +30,11 @@ from pico_fsm.behaviour.geometry import scan_points, wrap_angle
 from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
+from pico_fsm.behaviour.replay import ReplayPlan
 from pico_fsm.messages import STOP, Percept, Twist
 
 QUARTER = 0.5 * math.pi
+PLANNED_TURN = "planned_turn"  # the crossing type of a turn the replay makes by odometry
 
 
 def _axis(heading: int, pico: Pico) -> float:
@@ -179,3 +181,33 @@ def past_mouth(
 def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
     """Crossing the room (since ToMouth was entered) has taken longer than ``seconds``."""
     return pico.t - pico.state_entered_t > seconds
+
+
+def _turn_due(pico: Pico, reach_m: float) -> tuple[ReplayPlan, int, str] | None:
+    p, plan = pico.percept, pico.mapper
+    if p is None or not isinstance(plan, ReplayPlan):
+        return None
+    due = plan.turn_due((p.odometry.x, p.odometry.y), p.odometry.yaw, reach_m)
+    return None if due is None else (plan, *due)
+
+
+@library.condition("planned_turn")
+def planned_turn(pico: Pico, reach_m: float = 0.25) -> bool:
+    """Replaying: PICO is within ``reach_m`` of a node the way turns at that exploring only saw
+    (a crossing it drove through uncounted, or a corner two views met at): turn there by
+    odometry, whether or not a crossing centre is found."""
+    return _turn_due(pico, reach_m) is not None
+
+
+@library.action("take_planned_turn")
+def take_planned_turn(pico: Pico, reach_m: float = 0.25) -> None:
+    """The turn of ``planned_turn``: the direction to turn (Turning reads it), the plan's step
+    done. The crossing's type is ``planned_turn`` (the summary's crossings list it so), which
+    has no turn rules: the turn ends by odometry and the maze axis."""
+    due = _turn_due(pico, reach_m)
+    if due is None:
+        return
+    plan, step, direction = due
+    plan.take_turn(step)
+    pico.memory.crossing = PLANNED_TURN
+    pico.memory.turn_choice = direction
