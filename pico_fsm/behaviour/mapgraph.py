@@ -34,6 +34,16 @@ following the wall.
 A passage on which PICO was back in a room before it reached a crossing (returning from a
 mouth's dead ends) is recorded with ``via_room`` and is on no shortest way.
 
+Passages exploring saw but did not drive (:meth:`MapGraph.see`, fed by ``record_view`` at each
+crossing centre): each opening keeps how far the laser showed it free, and two crossings the
+views show a way between get a ``seen`` edge — straight down an opening into one facing it, round
+a corner where two openings' views meet, or into the middle of a straight passage driven across
+the view (a crossing exploring drove through uncounted). A corner or such a crossing is a node of
+its own, ``only_seen``, which a replay turns at by odometry (``planned_turn``). A crossing met
+near a room passage's track, away from its ends, gets room passages from both ends along the
+track: exploring passed it while following the room's wall. A seen edge through a known room is
+on no shortest way.
+
 Lengths come from the node positions (the Mapper's events carry no odometry distance): straight
 passages (left and entered by the same heading) are the distance between the ends, bent ones
 the sum of the axis distances. The start is a node without a position when the Mapper was not
