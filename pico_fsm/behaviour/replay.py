@@ -48,6 +48,7 @@ class RoomTarget:
     reached: int = 0
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
+    mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
 
     @property
     def entry_xy(self) -> XY:
@@ -199,6 +200,9 @@ class ReplayPlan:
             self._arrived_at = (xy, heading_index(heading_rad))
         self._current = None
 
+    def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
+        """A replay maps nothing."""
+
     def choose(
         self,
         strategy: str | None = None,
@@ -245,6 +249,28 @@ class ReplayPlan:
                 f" but the openings are {sorted(seen)}"
             )
         return self._take(ReplayStep(direction, self._by_position[i].step.openings))
+
+    def turn_due(self, xy: XY, heading_rad: float, reach_m: float) -> tuple[int, str] | None:
+        """(step, direction) of the way's next turn at a node only seen (where exploring drove
+        through a crossing uncounted, which a replay may not stop at either) when PICO, heading
+        ``heading_rad``, is within ``reach_m`` of it; None: none."""
+        if self._by_position is None:
+            return None
+        heading = heading_index(heading_rad)
+        for i, p in enumerate(self._by_position):
+            if i in self._used or not p.by_position or math.dist(xy, p.xy) > reach_m:
+                continue
+            direction = SLOTS[(p.taken - heading - 2) % 4]
+            if direction != "ahead":
+                return i, direction
+        return None
+
+    def take_turn(self, step: int) -> None:
+        """The turn of ``turn_due`` is being made."""
+        assert self._by_position is not None
+        self._used.add(step)
+        self._next = len(self._used)
+        self._progress = max(self._progress, self._by_position[step].order)
 
     def _take(self, step: ReplayStep) -> str:
         if self._arrived is not None:
@@ -347,6 +373,7 @@ class _PositionedStep:
     taken: int  # the absolute direction (quarter turns) the solution left by
     step: ReplayStep
     order: int = 0  # its hop on the way
+    by_position: bool = False  # a node only seen (exploring drove through it uncounted)
 
 
 def _positioned_steps(
@@ -382,7 +409,8 @@ def _way_steps(graph: MapGraph, way: Way) -> list[_PositionedStep]:
         direction = SLOTS[(hop.leaves - came) % 4]
         openings = frozenset(SLOTS[(d - came) % 4] for d in node.open if d != came)
         step = ReplayStep(direction, openings)
-        out.append(_PositionedStep(node.xy, hop.leaves, step, way.hops.index(hop)))
+        order = way.hops.index(hop)
+        out.append(_PositionedStep(node.xy, hop.leaves, step, order, node.only_seen))
     return out
 
 
@@ -407,9 +435,13 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
             if passage is not None:
                 points = passage.from_(a)
                 track.extend(points[1:] if track and points[0] == track[-1] else points)
-        if len(track) < 2 or last.out is None:
+        if len(track) < 2:
             continue
         entry = None if first.out is None else (first.out + 2) % 4
         order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
-        out.append(RoomTarget(tuple(track), entry, last.out, order=order))
+        # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
+        heading = c.out if last.out is None else last.out
+        out.append(
+            RoomTarget(tuple(track), entry, heading, order=order, mouth=last.out is not None)
+        )
     return out
