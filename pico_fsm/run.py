@@ -104,13 +104,39 @@ class Episode:
     transitions_fired: dict[str, int] = field(default_factory=dict)
     stage_ms_per_tick: dict[str, float] = field(default_factory=dict)
     ticks: int = 0
-    shortest_path_m: float | None = None  # the maze's graph distance: corridor middles, m
-    geodesic_path_m: float | None = None  # the tightest way out with PICO's body, m
+    # The maze's graph distance (corridor middles) and the tightest way out with PICO's body,
+    # m: ``shortest_path_m`` / ``geodesic_path_m``, computed when first read (a scenario test
+    # judges a run without them), by ``ways_out_of`` (None: both None).
+    ways_out_of: Callable[[], tuple[float, float]] | None = field(
+        default=None, repr=False, compare=False
+    )
+    _ways: tuple[float | None, float | None] | None = field(default=None, repr=False, compare=False)
     # The Vision node (camera on): signs in the maze, confirmed (seen) and obeyed at crossings.
     signs: dict[str, Any] | None = None
     error: str | None = None
     stopped_by: str | None = None  # "SIGINT" or "SIGTERM": a signal ended it (reason interrupted)
     trajectory: list[TickRecord] = field(default_factory=list, repr=False)
+
+    def _ways_out(self) -> tuple[float | None, float | None]:
+        if self._ways is None:
+            self._ways = self.ways_out_of() if self.ways_out_of is not None else (None, None)
+        return self._ways
+
+    @property
+    def shortest_path_m(self) -> float | None:
+        return self._ways_out()[0]
+
+    @shortest_path_m.setter
+    def shortest_path_m(self, value: float | None) -> None:
+        self._ways = (value, self._ways_out()[1])
+
+    @property
+    def geodesic_path_m(self) -> float | None:
+        return self._ways_out()[1]
+
+    @geodesic_path_m.setter
+    def geodesic_path_m(self, value: float | None) -> None:
+        self._ways = (self._ways_out()[0], value)
 
     @property
     def real_time_factor(self) -> float:
@@ -423,7 +449,7 @@ def run_episode(
     out_at = (odometry.x, odometry.y, odometry.yaw) if ep.solved else None
     ep.final_map, ep.final_map_poses, ep.mapped_graph = map_summary(mapper, out_at)
     ep.states_visited = list(behaviour.states_visited)
-    ep.shortest_path_m, ep.geodesic_path_m = ways_out(session.maze, world.config.robot.radius_m)
+    ep.ways_out_of = functools.partial(ways_out, session.maze, world.config.robot.radius_m)
     ep.transitions_fired = {k: v for k, v in behaviour.transition_counts.items() if v}
     ep.signs = signs_summary(session, behaviour)
     n = max(ep.ticks, 1)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -284,3 +285,31 @@ def test_an_opening_into_an_open_room_is_centred_by_its_near_corner(
     views = [percept_at(walls, x, 0.0, 0.0, noise_sigma_m=0.01) for x in (-0.1, -0.05, 0.0)]
     assert [patterns.match(v, 1.0).crossing for v in views] == ["right_straight"] * 3
     assert not any(plain.match(v, 1.0).at_centre for v in views)  # the far-corner rule alone
+
+
+def test_the_rule_table_gives_what_each_rule_gives_by_itself(patterns: CrossingPatterns) -> None:
+    """``holds`` reads every rule from one compiled evaluation per percept and width; each
+    must equal the rule evaluated alone (``holds_one``), in every crossing and at several widths,
+    with a hand-made NaN and negative range too."""
+    rules = [
+        r
+        for p in patterns.spec.patterns
+        for section in (p.match, p.centre, p.centre_or, *p.turn_complete.values())
+        for r in section
+    ]
+    seen_true = seen_false = 0
+    for name, open_sides in LAYOUTS.items():
+        walls = crossing_walls(open_sides)
+        for x in (-1.5, -0.6, -0.2, 0.0, 0.3):
+            percept = percept_at(walls, x, noise_sigma_m=0.01)
+            if name == "four_way" and x == 0.0:  # ranges nobody measured: NaN and negative
+                ranges = percept.ranges.copy()
+                ranges[500:510], ranges[300:305] = np.nan, -1.0
+                percept = dataclasses.replace(percept, ranges=ranges)
+            for width in (0.8, 1.0, 1.37):
+                for rule in rules:
+                    expected = patterns.holds_one(rule, percept, width)
+                    assert patterns.holds(rule, percept, width) == expected, (name, x, rule)
+                    seen_true += expected
+                    seen_false += not expected
+    assert seen_true > 100 and seen_false > 100  # both outcomes were compared

@@ -210,3 +210,21 @@ def test_world_with_a_thousand_beam_two_radian_laser() -> None:
         3.0 / math.cos(scan.angle_of(scan.index_of(0.0))), abs=1e-9
     )
     assert scan.ranges[scan.index_of(math.pi / 2)] == pytest.approx(1.0, abs=2e-3)
+
+
+def test_direct_substeps_equal_pymunks_public_api_bit_for_bit() -> None:
+    """``World.step`` runs its substeps through pymunk's C calls (``_Direct``); with them
+    switched off (the public ``Space.step``, ``body.position``, ``point_query_nearest``) the
+    same drive into a wall and along it gives the same poses, odometry, clearance and contacts."""
+    runs = []
+    for direct in (True, False):
+        w = world(BOX, pose=Pose(2.5, 1.0, 0.3))
+        assert w._direct is not None  # the pymunk this was written for
+        if not direct:
+            w._direct = None
+        trace = []
+        for i in range(round(8.0 / TICK)):
+            w.step(Twist(0.8, 0.0, 0.6 if (i // 60) % 2 else -0.4), TICK)
+            trace.append((w.pose, w.odometry, w.min_clearance_m, w.distance_m))
+        runs.append((trace, w.collisions))
+    assert runs[0][1] and runs[0] == runs[1]

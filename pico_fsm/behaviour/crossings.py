@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -41,7 +41,7 @@ import numpy as np
 
 from pico_fsm.behaviour.geometry import minima_in, sector
 from pico_fsm.config import Doc, Override, apply_overrides, build, load_yaml
-from pico_fsm.messages import Directions, Percept, Situation
+from pico_fsm.messages import Directions, Extremum, Percept, Situation
 
 Direction = Literal["right", "ahead", "left", "back"]
 RULE_KINDS = ("minimum", "no_minimum", "free", "blocked")
@@ -180,6 +180,8 @@ class CrossingPatterns:
         self.spec = spec
         self.file = file
         self._by_name = {p.name: p for p in spec.patterns}
+        self._table = _RuleTable(spec)
+        self._last: tuple[Percept, float, list[bool]] | None = None
 
     @classmethod
     def load(
@@ -217,6 +219,26 @@ class CrossingPatterns:
 
     def holds(self, rule: Rule, percept: Percept, width_m: float) -> bool:
         """Whether one rule holds on this percept, distances scaled by ``width_m``."""
+        i = self._table.index.get(id(rule))
+        if i is None:  # not one of the file's rules
+            return self.holds_one(rule, percept, width_m)
+        return self._evaluated(percept, width_m)[i]
+
+    def _evaluated(self, percept: Percept, width_m: float) -> list[bool]:
+        """Every rule of the file on this percept at this width (once per percept and width:
+        the matcher, the centre and turn-complete rules of one tick share it)."""
+        last = self._last
+        if last is not None and last[0] is percept and last[1] == width_m:
+            return last[2]
+        free_ranges, blocked_ranges, angles = self._sector_arrays(percept)
+        result = self._table.evaluate(
+            percept.extrema.minima, free_ranges, blocked_ranges, angles, width_m, self._sector
+        )
+        self._last = (percept, width_m, result)
+        return result
+
+    def holds_one(self, rule: Rule, percept: Percept, width_m: float) -> bool:
+        """:meth:`holds` of one rule by itself (the reference of the rule table's kernel)."""
         d = self.spec.defaults
         lo, hi = rule.region_rad
         kind = rule.kind
@@ -276,11 +298,14 @@ class CrossingPatterns:
     def match(self, percept: Percept, corridor_width_m: float | None = None) -> Situation:
         """The first pattern whose ``match`` rules hold, as a Situation (empty if none does)."""
         w = self.width(corridor_width_m)
-        for p in self.spec.patterns:
-            if self.all_hold(p.match, percept, w):
+        held = self._evaluated(percept, w)
+        for p, (match, centre, centre_or) in zip(
+            self.spec.patterns, self._table.sections, strict=True
+        ):
+            if all(held[i] for i in match):
                 at_centre = p.crossing and (
-                    (bool(p.centre) and self.all_hold(p.centre, percept, w))
-                    or (bool(p.centre_or) and self.all_hold(p.centre_or, percept, w))
+                    (bool(centre) and all(held[i] for i in centre))
+                    or (bool(centre_or) and all(held[i] for i in centre_or))
                 )
                 return Situation(
                     crossing=p.name,
@@ -310,6 +335,102 @@ class CrossingPatterns:
 
     def codes(self) -> Mapping[str, tuple[int, int, int, int] | None]:
         return {p.name: p.code for p in self.spec.patterns}
+
+
+_KINDS = {"minimum": 0, "no_minimum": 1, "free": 2, "blocked": 3}
+
+
+class _RuleTable:
+    """Every rule of a crossings file in arrays, evaluated all at once by one compiled kernel
+    (``perception._kernels.rules_kernel``) with the arithmetic of
+    :meth:`CrossingPatterns.holds_one`: a tick matches all patterns from one call instead of a
+    numpy reduction per rule. Rules are pure reads of the percept, so evaluating those the
+    first-match order would skip changes nothing."""
+
+    def __init__(self, spec: CrossingsFile) -> None:
+        self.defaults = spec.defaults
+        self.rules: list[Rule] = []
+        self.index: dict[int, int] = {}  # id(rule) -> its row (the spec holds every rule)
+
+        def rows(rules: Iterable[Rule]) -> tuple[int, ...]:
+            out = []
+            for rule in rules:
+                if id(rule) not in self.index:
+                    self.index[id(rule)] = len(self.rules)
+                    self.rules.append(rule)
+                out.append(self.index[id(rule)])
+            return tuple(out)
+
+        self.sections = [(rows(p.match), rows(p.centre), rows(p.centre_or)) for p in spec.patterns]
+        for p in spec.patterns:
+            for rules in p.turn_complete.values():
+                rows(rules)
+        d = self.defaults
+        self.kind = [_KINDS[r.kind] for r in self.rules]
+        self.fraction = [d.fraction if r.fraction is None else r.fraction for r in self.rules]
+        self._widths: dict[float, np.ndarray] = {}
+        self._rows: tuple[np.ndarray, int, np.ndarray] | None = None
+
+    def limits(self, width_m: float) -> np.ndarray:
+        """(lo, hi, low, high, fraction) of every rule at this width: its region (rad); a
+        minimum's distance band, a free rule's ``beyond`` and a blocked rule's ``within`` (in
+        ``low``), scaled as ``holds_one`` scales them; the share of beams a sector needs."""
+        cached = self._widths.get(width_m)
+        if cached is not None:
+            return cached
+        d = self.defaults
+        table = []
+        for r, fraction in zip(self.rules, self.fraction, strict=True):
+            if r.kind in ("minimum", "no_minimum"):
+                dlo, dhi = r.distance if r.distance is not None else d.minimum_distance
+                low, high = dlo * width_m, dhi * width_m
+            elif r.kind == "free":
+                if r.beyond_m is not None:
+                    low = r.beyond_m
+                else:
+                    low = (d.free_beyond if r.beyond is None else r.beyond) * width_m
+                high = 0.0
+            else:
+                low = (d.blocked_within if r.within is None else r.within) * width_m
+                high = 0.0
+            table.append((*r.region_rad, low, high, fraction))
+        if len(self._widths) > 64:  # (the remembered width changes rarely; bounded anyway)
+            self._widths.clear()
+        cached = self._widths[width_m] = np.array(table, dtype=float).reshape(-1, 5)
+        return cached
+
+    def evaluate(
+        self,
+        minima: Sequence[Extremum],
+        free_ranges: np.ndarray,
+        blocked_ranges: np.ndarray,
+        angles: np.ndarray,
+        width_m: float,
+        sector_of: Callable[[np.ndarray, float, float], slice],
+    ) -> list[bool]:
+        from pico_fsm.perception._kernels import rules_kernel
+
+        rows = self._rows
+        n = len(free_ranges)
+        if rows is None or rows[0] is not angles or rows[1] != n:
+            table = []
+            for r, kind in zip(self.rules, self.kind, strict=True):
+                beams = sector_of(angles, *r.region_rad)
+                # (a slice past the end of a short hand-made scan holds fewer beams)
+                stop = min(beams.stop, n)
+                table.append((kind, min(beams.start, stop), stop))
+            rows = self._rows = (angles, n, np.array(table, dtype=np.int64).reshape(-1, 3))
+        held = rules_kernel(
+            rows[2], self.limits(width_m), free_ranges, blocked_ranges, minima_table(minima)
+        )
+        return held.tolist()
+
+
+def minima_table(minima: Sequence[Extremum]) -> np.ndarray:
+    """(angles, distances) of these minima, a 2 × n array."""
+    return np.array([[m.angle for m in minima], [m.distance for m in minima]], dtype=float).reshape(
+        2, len(minima)
+    )
 
 
 def usable_fov_rad(

@@ -250,3 +250,50 @@ def safety_kernel(
             out[i] = median
             replaced += 1
     return replaced
+
+
+@njit(cache=True, nogil=True)
+def rules_kernel(
+    rows: np.ndarray,
+    limits: np.ndarray,
+    free_ranges: np.ndarray,
+    blocked_ranges: np.ndarray,
+    minima: np.ndarray,
+) -> np.ndarray:
+    """Every crossing rule at once (``behaviour.crossings.CrossingPatterns.holds``): one bool
+    per row. ``rows[i]`` = (kind, start, stop), ``limits[i]`` = (lo, hi, low, high, fraction);
+    ``minima`` = (angles, distances) of the scan's minima. Kind 0 ``minimum`` / 1
+    ``no_minimum``: some minimum with lo <= angle <= hi and low <= distance <= high; 2 ``free``:
+    the share of ``free_ranges[start:stop]`` above ``low`` is at least ``fraction``; 3
+    ``blocked``: the share of ``blocked_ranges[start:stop]`` at most ``low``."""
+    n = rows.shape[0]
+    out = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        k = rows[i, 0]
+        if k <= 1:
+            lo = limits[i, 0]
+            hi = limits[i, 1]
+            low = limits[i, 2]
+            high = limits[i, 3]
+            found = False
+            for j in range(minima.shape[1]):
+                a = minima[0, j]
+                d = minima[1, j]
+                if lo <= a <= hi and low <= d <= high:
+                    found = True
+                    break
+            out[i] = found == (k == 0)
+            continue
+        s = rows[i, 1]
+        e = rows[i, 2]
+        limit = limits[i, 2]
+        count = 0
+        if k == 2:
+            for j in range(s, e):
+                count += free_ranges[j] > limit  # (branch-free: the loop vectorises)
+        else:
+            for j in range(s, e):
+                count += blocked_ranges[j] <= limit
+        share = count / (e - s) if e > s else 0.0
+        out[i] = share >= limits[i, 4]
+    return out

@@ -50,6 +50,63 @@ def _wall_shape(space_body: pymunk.Body, r: Rect) -> pymunk.Poly:
     return shape
 
 
+class _Direct:
+    """pymunk's own C calls for the per-substep work (``cpSpaceStep``, the body's pose and
+    velocity, the nearest-wall query), without the Python wrappers round them: the same calls
+    with the same arguments, so the same numbers. None when this pymunk's internals differ
+    (then the public API is used)."""
+
+    def __init__(self, space: pymunk.Space, body: pymunk.Body, walls_only: object) -> None:
+        from pymunk._chipmunk_cffi import ffi, lib
+
+        self.lib, self.ffi = lib, ffi
+        self.space, self.body = space._space, body._body
+        self.walls_only = walls_only
+        self.info = ffi.new("cpPointQueryInfo *")
+        self.owner = space
+        for name in (
+            "_locked",
+            "_add_later",
+            "_remove_later",
+            "_post_step_callbacks",
+            "_bodies_to_check",
+            "_removed_shapes",
+            "_remove",
+        ):
+            getattr(space, name)  # (AttributeError: not the pymunk this was written for)
+
+    def ready(self) -> bool:
+        """Whether a substep may skip ``Space.step``'s Python bookkeeping: nothing queued for
+        it to add, remove, check or call back after the step."""
+        sp = self.owner
+        return not (
+            sp._bodies_to_check or sp._add_later or sp._remove_later or sp._post_step_callbacks
+        )
+
+    @staticmethod
+    def make(space: pymunk.Space, body: pymunk.Body, walls_only: object) -> _Direct | None:
+        try:
+            return _Direct(space, body, walls_only)
+        except (ImportError, AttributeError):
+            return None
+
+
+def _finish_step(space: pymunk.Space) -> None:
+    """The end of ``pymunk.Space.step`` (pymunk 7): shapes and bodies added or removed by a
+    callback during the step, then the post-step callbacks."""
+    space.add(*space._add_later)
+    space._add_later.clear()
+    removed = set()
+    while space._remove_later:
+        to_remove, _ = space._remove_later.popitem()
+        if to_remove not in removed:
+            removed.add(to_remove)
+            space._remove(to_remove)
+    for key in space._post_step_callbacks:
+        space._post_step_callbacks[key](space)
+    space._post_step_callbacks.clear()
+
+
 class World:
     """PICO in a maze. Only simulated time; every random draw comes from ``rng``."""
 
@@ -93,6 +150,7 @@ class World:
             mask=pymunk.ShapeFilter.ALL_MASKS() ^ 0b1, categories=0b10
         )
         self.shape.filter = pymunk.ShapeFilter(categories=0b1)
+        self._direct = _Direct.make(self.space, self.body, self._walls_only)
 
     # --- contacts -----------------------------------------------------------------------------
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -109,6 +167,14 @@ class World:
         self, body: pymunk.Body, gravity: object, damping: float, dt: float
     ) -> None:
         vx, vy = self._vx, self._vy
+        direct = self._direct
+        if direct is not None:  # body.angle and the setters, without pymunk's wrappers
+            lib, b = direct.lib, direct.body
+            angle = lib.cpBodyGetAngle(b)
+            c, s = math.cos(angle), math.sin(angle)
+            lib.cpBodySetVelocity(b, (vx * c - vy * s, vx * s + vy * c))
+            lib.cpBodySetAngularVelocity(b, self._wz)
+            return
         c, s = math.cos(body.angle), math.sin(body.angle)
         body.velocity = (vx * c - vy * s, vx * s + vy * c)
         body.angular_velocity = self._wz
@@ -169,6 +235,10 @@ class World:
         dv = robot.max_linear_accel_mps2 * h
         dw = robot.max_angular_accel_rps2 * h
         tx, ty, tw = target.linear_x, target.linear_y, target.angular_z
+        direct = self._direct
+        if direct is not None and direct.ready():
+            self._step_direct(direct, err, tx, ty, tw, dv, dw)
+            return
         body, space = self.body, self.space
         cos, sin, hypot = math.cos, math.sin, math.hypot
         x0, y0 = body.position
@@ -202,6 +272,70 @@ class World:
             ]
             self._update_clearance(x1, y1)
             x0, y0, heading = x1, y1, angle
+
+    def _step_direct(
+        self,
+        direct: _Direct,
+        err: np.ndarray,
+        tx: float,
+        ty: float,
+        tw: float,
+        dv: float,
+        dw: float,
+    ) -> None:
+        """:meth:`step`'s substeps through pymunk's C calls (:class:`_Direct`): the same
+        arithmetic in the same order, the same ``cpSpaceStep``, the same clearance query."""
+        lib, cp_space, cp_body, info = direct.lib, direct.space, direct.body, direct.info
+        null = direct.ffi.NULL
+        walls_only = direct.walls_only
+        radius = self.config.robot.radius_m
+        h = self._h
+        cos, sin, hypot = math.cos, math.sin, math.hypot
+        position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+        space_step, nearest = lib.cpSpaceStep, lib.cpSpacePointQueryNearest
+        owner = direct.owner
+        p = position(cp_body)
+        x0, y0 = p.x, p.y
+        heading = get_angle(cp_body)
+        for lin_err, ang_err in err.tolist():
+            self._vx += max(-dv, min(dv, tx - self._vx))
+            self._vy += max(-dv, min(dv, ty - self._vy))
+            self._wz += max(-dw, min(dw, tw - self._wz))
+            c, s = cos(heading), sin(heading)
+            owner._locked = True  # (as Space.step: no add/remove from a callback mid-step)
+            try:
+                space_step(cp_space, h)
+                owner._removed_shapes.clear()
+            finally:
+                owner._locked = False
+            self._substeps += 1
+            p = position(cp_body)
+            x1, y1 = p.x, p.y
+            angle = get_angle(cp_body)
+            dx, dy, dyaw = x1 - x0, y1 - y0, angle - heading
+            self.distance_m += hypot(dx, dy)
+            forward = dx * c + dy * s
+            lateral = -dx * s + dy * c
+            forward *= 1.0 + lin_err
+            lateral *= 1.0 + lin_err
+            dyaw *= 1.0 + ang_err
+            ox, oy, oyaw = self._odom
+            oc, os_ = cos(oyaw), sin(oyaw)
+            self._odom = [
+                ox + forward * oc - lateral * os_,
+                oy + forward * os_ + lateral * oc,
+                oyaw + dyaw,
+            ]
+            # _update_clearance, its query as Space.point_query_nearest makes it
+            if self._touching:
+                self.min_clearance_m = min(self.min_clearance_m, self.clearance())
+            else:
+                reach = radius + max(self.min_clearance_m, 0.0)
+                if nearest(cp_space, (x1, y1), reach, walls_only, info) != null:
+                    self.min_clearance_m = min(self.min_clearance_m, info.distance - radius)
+            x0, y0, heading = x1, y1, angle
+            if owner._add_later or owner._remove_later or owner._post_step_callbacks:
+                _finish_step(owner)  # a callback queued work: what Space.step does with it
 
     def _update_clearance(self, x: float, y: float) -> None:
         radius = self.config.robot.radius_m
