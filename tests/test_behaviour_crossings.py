@@ -306,7 +306,7 @@ def test_the_rule_table_gives_what_each_rule_gives_by_itself(patterns: CrossingP
                 ranges = percept.ranges.copy()
                 ranges[500:510], ranges[300:305] = np.nan, -1.0
                 percept = dataclasses.replace(percept, ranges=ranges)
-            for width in (0.8, 1.0, 1.37):
+            for width in (0.8, 1.0, 1.37, math.inf):
                 for rule in rules:
                     expected = patterns.holds_one(rule, percept, width)
                     assert patterns.holds(rule, percept, width) == expected, (name, x, rule)

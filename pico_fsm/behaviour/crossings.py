@@ -230,10 +230,9 @@ class CrossingPatterns:
         last = self._last
         if last is not None and last[0] is percept and last[1] == width_m:
             return last[2]
-        free_ranges, blocked_ranges, angles = self._sector_arrays(percept)
-        result = self._table.evaluate(
-            percept.extrema.minima, free_ranges, blocked_ranges, angles, width_m, self._sector
-        )
+        ranges = np.ascontiguousarray(percept.ranges, dtype=float)
+        angles = np.asarray(percept.angles, dtype=float)
+        result = self._table.evaluate(percept.extrema.minima, ranges, angles, width_m, self._sector)
         self._last = (percept, width_m, result)
         return result
 
@@ -402,8 +401,7 @@ class _RuleTable:
     def evaluate(
         self,
         minima: Sequence[Extremum],
-        free_ranges: np.ndarray,
-        blocked_ranges: np.ndarray,
+        ranges: np.ndarray,
         angles: np.ndarray,
         width_m: float,
         sector_of: Callable[[np.ndarray, float, float], slice],
@@ -411,7 +409,7 @@ class _RuleTable:
         from pico_fsm.perception._kernels import rules_kernel
 
         rows = self._rows
-        n = len(free_ranges)
+        n = len(ranges)
         if rows is None or rows[0] is not angles or rows[1] != n:
             table = []
             for r, kind in zip(self.rules, self.kind, strict=True):
@@ -420,9 +418,7 @@ class _RuleTable:
                 stop = min(beams.stop, n)
                 table.append((kind, min(beams.start, stop), stop))
             rows = self._rows = (angles, n, np.array(table, dtype=np.int64).reshape(-1, 3))
-        held = rules_kernel(
-            rows[2], self.limits(width_m), free_ranges, blocked_ranges, minima_table(minima)
-        )
+        held = rules_kernel(rows[2], self.limits(width_m), ranges, minima_table(minima))
         return held.tolist()
 
 

@@ -7,6 +7,7 @@ mark, so validation code works on plain data and can still point at ``file:line:
 
 from __future__ import annotations
 
+import copy
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -321,5 +322,35 @@ def read_text(path: str | Path, what: str = "a text file") -> str:
 
 
 def load_yaml(path: str | Path) -> Doc:
-    """Read and parse a YAML file. Missing or unreadable files are :class:`InputError`."""
-    return load_yaml_text(read_text(path, "a YAML file"), str(path))
+    """Read and parse a YAML file. Missing or unreadable files are :class:`InputError`.
+
+    The file is read every time; a text parsed before in this process (the same file name and
+    the same text: every scenario case and batch episode reads the same machine files) is not
+    parsed again, the caller gets a fresh copy of its document (callers edit theirs:
+    ``--set`` overrides)."""
+    text = read_text(path, "a YAML file")
+    key = (str(path), text)
+    doc = _PARSED.get(key)
+    if doc is None:
+        doc = load_yaml_text(text, str(path))
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.pop(next(iter(_PARSED)))
+        _PARSED[key] = doc
+    return Doc(doc.file, _copy(doc.data), dict(doc.marks))
+
+
+# Parsed documents by (file name, text), oldest first; only their copies leave this module.
+_PARSED: dict[tuple[str, str], Doc] = {}
+_PARSED_MAX = 64
+
+
+def _copy(value: Any) -> Any:
+    """A deep copy of loaded YAML data (dicts, lists and scalars), faster than ``deepcopy``."""
+    kind = type(value)
+    if kind is dict:
+        return {k: _copy(v) for k, v in value.items()}
+    if kind is list:
+        return [_copy(v) for v in value]
+    if kind in (str, int, float, bool) or value is None:
+        return value
+    return copy.deepcopy(value)

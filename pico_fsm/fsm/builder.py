@@ -105,7 +105,14 @@ class BuiltMachine:
         self._ticks += 1
         self.serial = self._ticks
         try:
-            if not any(all(fn() == want for fn, want in guards) for guards in candidates):
+            for guards in candidates:  # (loops, not any/all over generators: a tick's cost)
+                for fn, want in guards:
+                    if fn() == want:  # (transitions' own test)
+                        continue
+                    break
+                else:
+                    break  # this candidate's guards all hold: transitions fires it
+            else:
                 return None
             self.machine.trigger_event(self.model, trigger)
         finally:

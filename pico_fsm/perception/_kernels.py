@@ -256,16 +256,16 @@ def safety_kernel(
 def rules_kernel(
     rows: np.ndarray,
     limits: np.ndarray,
-    free_ranges: np.ndarray,
-    blocked_ranges: np.ndarray,
+    ranges: np.ndarray,
     minima: np.ndarray,
 ) -> np.ndarray:
     """Every crossing rule at once (``behaviour.crossings.CrossingPatterns.holds``): one bool
     per row. ``rows[i]`` = (kind, start, stop), ``limits[i]`` = (lo, hi, low, high, fraction);
     ``minima`` = (angles, distances) of the scan's minima. Kind 0 ``minimum`` / 1
     ``no_minimum``: some minimum with lo <= angle <= hi and low <= distance <= high; 2 ``free``:
-    the share of ``free_ranges[start:stop]`` above ``low`` is at least ``fraction``; 3
-    ``blocked``: the share of ``blocked_ranges[start:stop]`` at most ``low``."""
+    the share of ``ranges[start:stop]`` above ``low`` is at least ``fraction``; 3 ``blocked``:
+    the share at most ``low``. As ``holds_one``: NaN is neither open nor a wall, a negative
+    range no wall (``low`` >= 0, as the file's checks make it)."""
     n = rows.shape[0]
     out = np.empty(n, dtype=np.bool_)
     for i in range(n):
@@ -288,12 +288,15 @@ def rules_kernel(
         e = rows[i, 2]
         limit = limits[i, 2]
         count = 0
-        if k == 2:
+        if k == 2:  # (NaN > limit is false, as holds_one's -1; branch-free: it vectorises)
             for j in range(s, e):
-                count += free_ranges[j] > limit  # (branch-free: the loop vectorises)
+                count += ranges[j] > limit
+        elif limit == np.inf:  # holds_one reads NaN and negatives as inf: all count
+            count = e - s
         else:
             for j in range(s, e):
-                count += blocked_ranges[j] <= limit
+                v = ranges[j]
+                count += (v >= 0.0) & (v <= limit)
         share = count / (e - s) if e > s else 0.0
         out[i] = share >= limits[i, 4]
     return out

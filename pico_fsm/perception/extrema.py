@@ -182,8 +182,15 @@ def extrema_message(
     """The Extrema message of these minimum and maximum indices."""
 
     def message(indices: np.ndarray) -> tuple[Extremum, ...]:
+        # (one gather and tolist per array, not two numpy scalars per extremum: same floats)
+        at = np.asarray(indices, dtype=np.int64)
         return tuple(
-            Extremum(int(i), float(angles[i]), float(averaged[i])) for i in indices.tolist()
+            map(
+                Extremum,
+                at.tolist(),
+                np.asarray(angles, dtype=float)[at].tolist(),
+                np.asarray(averaged, dtype=float)[at].tolist(),
+            )
         )
 
     return Extrema(minima=message(minima), maxima=message(maxima), stamp=stamp)
