@@ -115,3 +115,18 @@ def test_laser_blind_never_interrupts_safety_so_safety_returns_to_what_it_interr
 
     assert goes_blind(("DriveSafe", "ExitCrossing")) and goes_blind(("Exit",))
     assert not goes_blind(("DriveSafe", "Safety"))
+
+
+def test_dropout_fraction_counts_as_its_numpy_formula() -> None:
+    """The compiled count (a scan) equals ~isfinite | <= 0 over random scans with NaN, ±inf,
+    zeros and negatives, strided too."""
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        r = rng.uniform(-1.0, 5.0, int(rng.integers(1, 1100)))
+        u = rng.uniform(size=r.size)
+        r[u < 0.05], r[u > 0.95], r[(u > 0.5) & (u < 0.55)] = np.nan, np.inf, 0.0
+        r[(u > 0.6) & (u < 0.62)] = -np.inf
+        for scan in (r, r[::3]):
+            with np.errstate(invalid="ignore"):
+                bad = ~np.isfinite(scan) | (scan <= 0.0)
+            assert dropout_fraction(scan) == np.count_nonzero(bad) / scan.size

@@ -300,3 +300,17 @@ def rules_kernel(
         share = count / (e - s) if e > s else 0.0
         out[i] = share >= limits[i, 4]
     return out
+
+
+@njit(cache=True, nogil=True)
+def mean_rows_kernel(held: np.ndarray) -> np.ndarray:
+    """``held.mean(axis=0)`` with numpy's arithmetic: each column summed row by row in order,
+    then divided by the row count (the Averaging node's mean)."""
+    k, n = held.shape
+    out = np.empty(n)
+    for j in range(n):
+        s = held[0, j]
+        for i in range(1, k):
+            s += held[i, j]
+        out[j] = s / k
+    return out

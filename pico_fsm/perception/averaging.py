@@ -45,6 +45,27 @@ class ScanAverager:
 
     def push(self, smoothed: np.ndarray) -> np.ndarray:
         """Add one smoothed scan; return the average over the scans held (a new array)."""
+        held = self._hold(smoothed)
+        if held.shape[0] == 1:
+            return held[0].copy()
+        if self.method == "median":
+            return np.median(held, axis=0)
+        return held.mean(axis=0)
+
+    def push_compiled(self, smoothed: np.ndarray) -> np.ndarray:
+        """:meth:`push` with the mean from one compiled kernel (the same values, bit for bit;
+        ``Pipeline.process`` uses it, ``Pipeline.process_numpy`` the numpy ``push``)."""
+        held = self._hold(smoothed)
+        if held.shape[0] == 1:
+            return held[0].copy()
+        if self.method == "median":
+            return np.median(held, axis=0)
+        from pico_fsm.perception._kernels import mean_rows_kernel
+
+        return mean_rows_kernel(held)
+
+    def _hold(self, smoothed: np.ndarray) -> np.ndarray:
+        """Put ``smoothed`` in the ring buffer; the rows held now."""
         n = smoothed.shape[0]
         if self._buffer is None or self._buffer.shape[1] != n:
             self._buffer = np.empty((self.scans, n))
@@ -52,9 +73,4 @@ class ScanAverager:
         self._buffer[self._next] = smoothed
         self._next = (self._next + 1) % self.scans
         self._count = min(self._count + 1, self.scans)
-        held = self._buffer[: self._count]
-        if self._count == 1:
-            return held[0].copy()
-        if self.method == "median":
-            return np.median(held, axis=0)
-        return held.mean(axis=0)
+        return self._buffer[: self._count]

@@ -130,7 +130,7 @@ class Pipeline:
             valid,
             smoothed,
         )
-        averaged = self.averager.push(smoothed)
+        averaged = self.averager.push_compiled(smoothed)
         extrema = find_extrema(
             averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp, geo.extrema_margin
         )

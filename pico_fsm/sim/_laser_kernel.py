@@ -89,3 +89,13 @@ def cast_kernel(
                 t = dist / across
                 if t < out[b] or t != t:  # np.minimum: NaN wins
                     out[b] = t
+
+
+@njit(cache=True, nogil=True)
+def bad_beams_kernel(ranges: np.ndarray) -> int:
+    """How many beams read 0 or less, ``inf`` or NaN (``faults.dropout_fraction``'s count)."""
+    bad = 0
+    for i in range(ranges.shape[0]):
+        r = ranges[i]
+        bad += not (r > 0.0 and r < np.inf)
+    return bad

@@ -144,6 +144,10 @@ def dropout_fraction(ranges: np.ndarray) -> float:
     r = np.asarray(ranges, dtype=float)
     if r.size == 0:
         return 1.0
+    if r.ndim == 1:  # a scan: one compiled count instead of four numpy calls a tick
+        from pico_fsm.sim._laser_kernel import bad_beams_kernel
+
+        return float(bad_beams_kernel(r)) / r.size
     with np.errstate(invalid="ignore"):
         bad = ~np.isfinite(r) | (r <= 0.0)
     return float(np.count_nonzero(bad)) / r.size
