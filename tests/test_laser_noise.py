@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from pico_fsm.sim.laser import add_noise
+from pico_fsm.sim.laser import add_noise, add_noise_numpy
 from pico_fsm.sim.simconfig import LaserParams, NoiseParams
 
 LASER = LaserParams()
@@ -100,3 +100,31 @@ def test_same_seed_same_noise_other_seed_other_noise() -> None:
     c = add_noise(true, LASER, noise, np.random.default_rng(9))
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
+
+
+def test_the_noise_kernel_equals_the_numpy_reference_draw_for_draw() -> None:
+    """``add_noise`` (its arithmetic compiled) and ``add_noise_numpy`` give the same ranges
+    and leave the generator in the same state, for scans of any size with no-hit beams, close
+    end beams, with and without range noise, body artefact and dust."""
+    pick = np.random.default_rng(7)
+    dusty = 0
+    for _ in range(400):
+        n = int(pick.integers(1, 1200))
+        true = pick.uniform(0.0, 40.0, n)
+        true[pick.uniform(size=n) < 0.1] = np.inf
+        true[: min(n, 25)] = pick.uniform(0.0, 0.6, min(n, 25))
+        noise = dataclasses.replace(
+            NoiseParams(),
+            dust_probability=float(pick.choice([0.0, 0.3, 1.0])),
+            range_sigma_m=float(pick.choice([0.0, 0.01])),
+            body_artefact=bool(pick.integers(0, 2)),
+            body_beams=int(pick.integers(0, 30)),
+        )
+        seed = int(pick.integers(0, 2**32))
+        fast, reference = np.random.default_rng(seed), np.random.default_rng(seed)
+        a = add_noise(true, LASER, noise, fast)
+        b = add_noise_numpy(true, LASER, noise, reference)
+        assert np.array_equal(a, b, equal_nan=True)
+        assert fast.bit_generator.state == reference.bit_generator.state
+        dusty += noise.dust_probability == 1.0
+    assert dusty > 50

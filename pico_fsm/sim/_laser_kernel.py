@@ -99,3 +99,48 @@ def bad_beams_kernel(ranges: np.ndarray) -> int:
         r = ranges[i]
         bad += not (r > 0.0 and r < np.inf)
     return bad
+
+
+@njit(cache=True, nogil=True)
+def noise_kernel(
+    true_ranges: np.ndarray,
+    gauss: np.ndarray,
+    body_u: np.ndarray,
+    body_close_m: float,
+    body_reading_m: float,
+    dust_first: int,
+    dust_stop: int,
+    dust_m: float,
+    range_min: float,
+    range_max: float,
+) -> np.ndarray:
+    """``laser.add_noise_numpy``'s arithmetic on draws made beforehand, in its order: the
+    range noise (``gauss``: one per beam, or none), the body artefact on the first and last
+    ``len(body_u) // 2`` beams, a dust burst over ``[dust_first, dust_stop)`` at ``dust_m``
+    (none when ``dust_first`` < 0), then the clamp to the laser's range (NaN stays NaN, as
+    ``np.maximum``/``np.minimum`` keep it)."""
+    n = true_ranges.shape[0]
+    r = np.empty(n)
+    if gauss.shape[0] == n:
+        for i in range(n):
+            r[i] = gauss[i] + true_ranges[i]
+    else:
+        for i in range(n):
+            r[i] = true_ranges[i]
+    k = body_u.shape[0] // 2
+    for j in range(2 * k):
+        i = j if j < k else n - 2 * k + j
+        t = true_ranges[i]
+        r[i] = body_u[j] * t if t < body_close_m else body_u[j] * body_reading_m
+    if dust_first >= 0:
+        for i in range(dust_first, dust_stop):
+            if r[i] > dust_m:  # np.minimum: NaN stays
+                r[i] = dust_m
+    for i in range(n):
+        v = r[i]
+        if v < range_min:
+            v = range_min
+        if v > range_max:
+            v = range_max
+        r[i] = v
+    return r

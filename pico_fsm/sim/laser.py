@@ -207,7 +207,42 @@ def add_noise(
     """What the Hokuyo reports for these true ranges: noise, body artefact, dust, clamping.
 
     No hit (``inf``) reads ``range_max``; every value ends in ``[range_min, range_max]``.
+    The same draws from ``rng`` in the same order as :func:`add_noise_numpy` (the tested
+    reference), the arithmetic in one compiled kernel (``_laser_kernel.noise_kernel``).
     """
+    true_ranges = np.ascontiguousarray(true_ranges, dtype=float)
+    n = true_ranges.shape[0]
+    if not (noise.enabled and n):
+        return add_noise_numpy(true_ranges, laser, noise, rng)
+    from pico_fsm.sim._laser_kernel import noise_kernel
+
+    none = np.zeros(0)
+    gauss = np.asarray(rng.normal(0.0, noise.range_sigma_m, n)) if noise.range_sigma_m > 0 else none
+    k = min(noise.body_beams, n // 2)
+    body_u = rng.uniform(0.0, 1.0, 2 * k) if noise.body_artefact and k > 0 else none
+    first, stop, d = -1, -1, 0.0
+    if noise.dust_probability > 0 and rng.uniform() < noise.dust_probability:
+        first = int(rng.integers(0, n))
+        d = float(rng.uniform(noise.dust_min_m, noise.dust_max_m))
+        stop = min(first + noise.dust_beams, n)
+    return noise_kernel(
+        true_ranges,
+        gauss,
+        body_u,
+        noise.body_close_m,
+        noise.body_reading_m,
+        first,
+        stop,
+        d,
+        laser.range_min_m,
+        laser.range_max_m,
+    )
+
+
+def add_noise_numpy(
+    true_ranges: np.ndarray, laser: LaserParams, noise: NoiseParams, rng: np.random.Generator
+) -> np.ndarray:
+    """:func:`add_noise` in numpy (the reference its kernel is tested against)."""
     true_ranges = np.asarray(true_ranges, dtype=float)
     n = true_ranges.shape[0]
     if noise.enabled and n and noise.range_sigma_m > 0:
