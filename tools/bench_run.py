@@ -6,7 +6,8 @@ Default: the T-crossing scenario (1.0 m, seed 0); ``--maze`` runs a whole maze i
 machine it moves less than the wall time. ``--numpy-baseline`` also runs the same episode with
 the compiled kernels swapped for their numpy references (``RayCaster.cast_numpy``,
 ``Pipeline.process_numpy``, ``geometry.safety_ranges_numpy``, ``laser.add_noise_numpy``) in
-the same process, prints the speed-up and whether both summaries are identical (they must be: the kernels are bit-exact).
+the same process, prints the speed-up and whether both summaries are identical (they must be:
+the kernels are bit-exact).
 ``--fsm-baseline`` likewise runs the episode with the machine ticked by transitions' own dispatch
 on every tick (``BuiltMachine.tick_by_transitions``: no guard pre-check, no per-tick condition
 memo) and prints the fsm stage's ratio and whether the summaries are identical.
