@@ -182,6 +182,7 @@ class CrossingPatterns:
         self._by_name = {p.name: p for p in spec.patterns}
         self._table = _RuleTable(spec)
         self._last: tuple[Percept, float, list[bool]] | None = None
+        self._situations: dict[tuple[int, bool], Situation] = {}
 
     @classmethod
     def load(
@@ -296,23 +297,26 @@ class CrossingPatterns:
 
     def match(self, percept: Percept, corridor_width_m: float | None = None) -> Situation:
         """The first pattern whose ``match`` rules hold, as a Situation (empty if none does)."""
-        w = self.width(corridor_width_m)
-        held = self._evaluated(percept, w)
-        for p, (match, centre, centre_or) in zip(
-            self.spec.patterns, self._table.sections, strict=True
-        ):
-            if all(held[i] for i in match):
-                at_centre = p.crossing and (
-                    (bool(centre) and all(held[i] for i in centre))
-                    or (bool(centre_or) and all(held[i] for i in centre_or))
-                )
-                return Situation(
+        held = self._evaluated(percept, self.width(corridor_width_m))
+        for i, (match, centre, centre_or) in enumerate(self._table.sections):
+            if not _all(held, match):
+                continue
+            p = self.spec.patterns[i]
+            at_centre = p.crossing and (
+                (bool(centre) and _all(held, centre))
+                or (bool(centre_or) and _all(held, centre_or))
+            )
+            key = (i, at_centre)
+            situation = self._situations.get(key)
+            if situation is None:  # (a frozen value: each outcome is built once)
+                situation = self._situations[key] = Situation(
                     crossing=p.name,
                     openings=frozenset(p.openings),
                     at_centre=at_centre,
                     code=p.code,
                 )
-        return Situation()
+            return situation
+        return _NO_SITUATION
 
     def has_turn_rules(self, crossing: str | None, choice: str | None) -> bool:
         p = self._by_name.get(crossing or "")
@@ -334,6 +338,13 @@ class CrossingPatterns:
 
     def codes(self) -> Mapping[str, tuple[int, int, int, int] | None]:
         return {p.name: p.code for p in self.spec.patterns}
+
+
+_NO_SITUATION = Situation()
+
+
+def _all(held: list[bool], rows: tuple[int, ...]) -> bool:
+    return all(map(held.__getitem__, rows))  # (no generator frame per rule)
 
 
 _KINDS = {"minimum": 0, "no_minimum": 1, "free": 2, "blocked": 3}

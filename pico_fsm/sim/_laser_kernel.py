@@ -105,6 +105,7 @@ def bad_beams_kernel(ranges: np.ndarray) -> int:
 def noise_kernel(
     true_ranges: np.ndarray,
     gauss: np.ndarray,
+    sigma: float,
     body_u: np.ndarray,
     body_close_m: float,
     body_reading_m: float,
@@ -115,7 +116,8 @@ def noise_kernel(
     range_max: float,
 ) -> np.ndarray:
     """``laser.add_noise_numpy``'s arithmetic on draws made beforehand, in its order: the
-    range noise (``gauss``: one per beam, or none), the body artefact on the first and last
+    range noise (``gauss``: a standard normal per beam, or none; as numpy's ``normal`` makes
+    it, 0 + ``sigma`` × it), the body artefact on the first and last
     ``len(body_u) // 2`` beams, a dust burst over ``[dust_first, dust_stop)`` at ``dust_m``
     (none when ``dust_first`` < 0), then the clamp to the laser's range (NaN stays NaN, as
     ``np.maximum``/``np.minimum`` keep it)."""
@@ -123,7 +125,7 @@ def noise_kernel(
     r = np.empty(n)
     if gauss.shape[0] == n:
         for i in range(n):
-            r[i] = gauss[i] + true_ranges[i]
+            r[i] = (0.0 + sigma * gauss[i]) + true_ranges[i]
     else:
         for i in range(n):
             r[i] = true_ranges[i]

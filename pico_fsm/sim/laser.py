@@ -217,7 +217,9 @@ def add_noise(
     from pico_fsm.sim._laser_kernel import noise_kernel
 
     none = np.zeros(0)
-    gauss = np.asarray(rng.normal(0.0, noise.range_sigma_m, n)) if noise.range_sigma_m > 0 else none
+    # rng.normal(0, sigma, n) is 0 + sigma * standard_normal(n), draw for draw: the kernel
+    # scales (numpy's Generator draws standard normals faster without a loc and scale)
+    gauss = np.asarray(rng.standard_normal(n)) if noise.range_sigma_m > 0 else none
     k = min(noise.body_beams, n // 2)
     body_u = rng.uniform(0.0, 1.0, 2 * k) if noise.body_artefact and k > 0 else none
     first, stop, d = -1, -1, 0.0
@@ -228,6 +230,7 @@ def add_noise(
     return noise_kernel(
         true_ranges,
         gauss,
+        noise.range_sigma_m,
         body_u,
         noise.body_close_m,
         noise.body_reading_m,

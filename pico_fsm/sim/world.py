@@ -294,48 +294,59 @@ class World:
         position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
         space_step, nearest = lib.cpSpaceStep, lib.cpSpacePointQueryNearest
         owner = direct.owner
+        removed = owner._removed_shapes
         p = position(cp_body)
         x0, y0 = p.x, p.y
         heading = get_angle(cp_body)
-        for lin_err, ang_err in err.tolist():
-            self._vx += max(-dv, min(dv, tx - self._vx))
-            self._vy += max(-dv, min(dv, ty - self._vy))
-            self._wz += max(-dw, min(dw, tw - self._wz))
-            c, s = cos(heading), sin(heading)
-            owner._locked = True  # (as Space.step: no add/remove from a callback mid-step)
-            try:
+        # The running values as locals (written back at the end); the drive's velocities and
+        # the substep count stay on self: the velocity callback and a contact read them.
+        vx, vy, wz = self._vx, self._vy, self._wz
+        ox, oy, oyaw = self._odom
+        distance, best = self.distance_m, self.min_clearance_m
+        owner._locked = True  # (as Space.step: no add/remove from a callback mid-step)
+        try:
+            for lin_err, ang_err in err.tolist():
+                vx += max(-dv, min(dv, tx - vx))
+                vy += max(-dv, min(dv, ty - vy))
+                wz += max(-dw, min(dw, tw - wz))
+                self._vx, self._vy, self._wz = vx, vy, wz
+                c, s = cos(heading), sin(heading)
                 space_step(cp_space, h)
-                owner._removed_shapes.clear()
-            finally:
-                owner._locked = False
-            self._substeps += 1
-            p = position(cp_body)
-            x1, y1 = p.x, p.y
-            angle = get_angle(cp_body)
-            dx, dy, dyaw = x1 - x0, y1 - y0, angle - heading
-            self.distance_m += hypot(dx, dy)
-            forward = dx * c + dy * s
-            lateral = -dx * s + dy * c
-            forward *= 1.0 + lin_err
-            lateral *= 1.0 + lin_err
-            dyaw *= 1.0 + ang_err
-            ox, oy, oyaw = self._odom
-            oc, os_ = cos(oyaw), sin(oyaw)
-            self._odom = [
-                ox + forward * oc - lateral * os_,
-                oy + forward * os_ + lateral * oc,
-                oyaw + dyaw,
-            ]
-            # _update_clearance, its query as Space.point_query_nearest makes it
-            if self._touching:
-                self.min_clearance_m = min(self.min_clearance_m, self.clearance())
-            else:
-                reach = radius + max(self.min_clearance_m, 0.0)
-                if nearest(cp_space, (x1, y1), reach, walls_only, info) != null:
-                    self.min_clearance_m = min(self.min_clearance_m, info.distance - radius)
-            x0, y0, heading = x1, y1, angle
-            if owner._add_later or owner._remove_later or owner._post_step_callbacks:
-                _finish_step(owner)  # a callback queued work: what Space.step does with it
+                if removed:
+                    removed.clear()
+                self._substeps += 1
+                p = position(cp_body)
+                x1, y1 = p.x, p.y
+                angle = get_angle(cp_body)
+                dx, dy, dyaw = x1 - x0, y1 - y0, angle - heading
+                distance += hypot(dx, dy)
+                forward = dx * c + dy * s
+                lateral = -dx * s + dy * c
+                forward *= 1.0 + lin_err
+                lateral *= 1.0 + lin_err
+                dyaw *= 1.0 + ang_err
+                oc, os_ = cos(oyaw), sin(oyaw)
+                ox, oy, oyaw = (
+                    ox + forward * oc - lateral * os_,
+                    oy + forward * os_ + lateral * oc,
+                    oyaw + dyaw,
+                )
+                # _update_clearance, its query as Space.point_query_nearest makes it
+                if self._touching:
+                    best = min(best, self.clearance())
+                else:
+                    reach = radius + max(best, 0.0)
+                    if nearest(cp_space, (x1, y1), reach, walls_only, info) != null:
+                        best = min(best, info.distance - radius)
+                x0, y0, heading = x1, y1, angle
+                if owner._add_later or owner._remove_later or owner._post_step_callbacks:
+                    owner._locked = False  # a callback queued work: what Space.step does
+                    _finish_step(owner)
+                    owner._locked = True
+        finally:
+            owner._locked = False
+            self._odom = [ox, oy, oyaw]
+            self.distance_m, self.min_clearance_m = distance, best
 
     def _update_clearance(self, x: float, y: float) -> None:
         radius = self.config.robot.radius_m
