@@ -250,3 +250,67 @@ def safety_kernel(
             out[i] = median
             replaced += 1
     return replaced
+
+
+@njit(cache=True, nogil=True)
+def rules_kernel(
+    rows: np.ndarray,
+    limits: np.ndarray,
+    ranges: np.ndarray,
+    minima: np.ndarray,
+) -> np.ndarray:
+    """Every crossing rule at once (``behaviour.crossings.CrossingPatterns.holds``): one bool
+    per row. ``rows[i]`` = (kind, start, stop), ``limits[i]`` = (lo, hi, low, high, fraction);
+    ``minima`` = (angles, distances) of the scan's minima. Kind 0 ``minimum`` / 1
+    ``no_minimum``: some minimum with lo <= angle <= hi and low <= distance <= high; 2 ``free``:
+    the share of ``ranges[start:stop]`` above ``low`` is at least ``fraction``; 3 ``blocked``:
+    the share at most ``low``. As ``holds_one``: NaN is neither open nor a wall, a negative
+    range no wall (``low`` >= 0, as the file's checks make it)."""
+    n = rows.shape[0]
+    out = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        k = rows[i, 0]
+        if k <= 1:
+            lo = limits[i, 0]
+            hi = limits[i, 1]
+            low = limits[i, 2]
+            high = limits[i, 3]
+            found = False
+            for j in range(minima.shape[1]):
+                a = minima[0, j]
+                d = minima[1, j]
+                if lo <= a <= hi and low <= d <= high:
+                    found = True
+                    break
+            out[i] = found == (k == 0)
+            continue
+        s = rows[i, 1]
+        e = rows[i, 2]
+        limit = limits[i, 2]
+        count = 0
+        if k == 2:  # (NaN > limit is false, as holds_one's -1; branch-free: it vectorises)
+            for j in range(s, e):
+                count += ranges[j] > limit
+        elif limit == np.inf:  # holds_one reads NaN and negatives as inf: all count
+            count = e - s
+        else:
+            for j in range(s, e):
+                v = ranges[j]
+                count += (v >= 0.0) & (v <= limit)
+        share = count / (e - s) if e > s else 0.0
+        out[i] = share >= limits[i, 4]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def mean_rows_kernel(held: np.ndarray) -> np.ndarray:
+    """``held.mean(axis=0)`` with numpy's arithmetic: each column summed row by row in order,
+    then divided by the row count (the Averaging node's mean)."""
+    k, n = held.shape
+    out = np.empty(n)
+    for j in range(n):
+        s = held[0, j]
+        for i in range(1, k):
+            s += held[i, j]
+        out[j] = s / k
+    return out
