@@ -365,6 +365,7 @@ transitions:
     source: Room
     dest: ToMouth
     conditions: [room_shortcut]
+    before: [start_shortcut]  # ShortcutFailed's clock: Safety on the way does not restart it
   # In the mouth's corridor (where exploring had a wall pair), or past the mouth anyway.
   - name: MouthCorridor
     source: ToMouth
@@ -380,7 +381,8 @@ transitions:
     conditions:
       - {name: past_mouth, params: {past_m: 0.3, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
-  # Not there in good time (a pillar in the way, odometry drifted): along the wall after all.
+  # Not there in good time (a pillar in the way, odometry drifted, a wall the way ran into and
+  # Safety backed off from, again and again): along the wall after all.
   - name: ShortcutFailed
     source: ToMouth
     dest: Room

@@ -8,7 +8,14 @@ import numpy as np
 
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.replay import ReplayPlan, RoomTarget
-from pico_fsm.behaviour.shortcut import at_mouth, drive_to_mouth, line_offsets, visible
+from pico_fsm.behaviour.shortcut import (
+    at_mouth,
+    crossing_overdue,
+    drive_to_mouth,
+    line_offsets,
+    start_shortcut,
+    visible,
+)
 from pico_fsm.messages import Extrema, Percept, Pose
 
 ANGLES = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
@@ -79,3 +86,19 @@ def test_at_the_mouth_to_mouth_follows_its_centre_line_and_hands_over() -> None:
     pico.percept = wall_ahead_percept(5.0, Pose(2.9, 0.2, 0.0))
     twist = drive_to_mouth(pico)
     assert twist.linear_x == 0.0 and twist.angular_z < 0.0
+
+
+def test_safety_on_the_way_does_not_restart_the_shortcuts_clock() -> None:
+    # ToMouth -> Safety -> ToMouth re-enters the state; ShortcutFailed still gives up 60 s after
+    # the shortcut began (a way into a wall met again and again: a replay stuck for ever).
+    from types import SimpleNamespace
+
+    pico = Pico()
+    pico.percept = SimpleNamespace(t=10.0)  # type: ignore[assignment]
+    start_shortcut(pico)
+    pico.percept, pico.state_entered_t = SimpleNamespace(t=65.0), 60.0  # type: ignore[assignment]
+    assert not crossing_overdue(pico, seconds=60.0)  # back from Safety 5 s ago
+    pico.percept = SimpleNamespace(t=70.5)  # type: ignore[assignment]
+    assert crossing_overdue(pico, seconds=60.0)
+    pico.memory.shortcut_since_t = None  # no start recorded: since ToMouth was entered
+    assert not crossing_overdue(pico, seconds=60.0)

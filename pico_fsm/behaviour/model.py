@@ -47,6 +47,9 @@ class Memory:
     # Room is rounding the end of its wall (``follow_wall``: held until the end is well ahead).
     rounding: bool = False
     view_unusable_t: float | None = None  # last tick the laser's view was unusable, simulated s
+    # When the replay began crossing a room to its mouth (``start_shortcut``), simulated s:
+    # Safety interrupting ToMouth does not restart ShortcutFailed's clock.
+    shortcut_since_t: float | None = None
     time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     # Arrow signs (pico_fsm.behaviour.signs): those that decided at a crossing (a key each, so
     # none decides twice) and what happened there (the run summary's signs.obeyed).

@@ -177,10 +177,20 @@ def past_mouth(
     return at is not None and at[0] >= past_m and abs(at[1]) <= max_off_m
 
 
+@library.action("start_shortcut")
+def start_shortcut(pico: Pico) -> None:
+    """The replay begins crossing the room to its mouth now (``crossing_overdue`` counts from
+    here, through any Safety or Blind on the way)."""
+    pico.memory.shortcut_since_t = pico.t
+
+
 @library.condition("crossing_overdue")
 def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
-    """Crossing the room (since ToMouth was entered) has taken longer than ``seconds``."""
-    return pico.t - pico.state_entered_t > seconds
+    """Crossing the room (since ``start_shortcut``, else since ToMouth was entered) has taken
+    longer than ``seconds``: Safety's returns to ToMouth do not restart the clock, so a
+    shortcut that keeps meeting a wall still gives up."""
+    since = pico.memory.shortcut_since_t
+    return pico.t - (pico.state_entered_t if since is None else since) > seconds
 
 
 def _turn_due(pico: Pico, reach_m: float) -> tuple[ReplayPlan, int, str] | None:
