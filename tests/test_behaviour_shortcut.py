@@ -102,3 +102,15 @@ def test_safety_on_the_way_does_not_restart_the_shortcuts_clock() -> None:
     assert crossing_overdue(pico, seconds=60.0)
     pico.memory.shortcut_since_t = None  # no start recorded: since ToMouth was entered
     assert not crossing_overdue(pico, seconds=60.0)
+
+
+def test_a_wall_whose_beams_are_masked_still_hides_what_is_behind_it() -> None:
+    # Turning on the spot, averaging masks the beams that changed: the wall ahead then leaves no
+    # scan point on the line, but its own beam does not read past it — not free (a replay's
+    # shortcut aimed through a wall and met Safety again and again: EMC pick 1 s724789).
+    p = wall_ahead_percept()
+    valid = np.abs(ANGLES) > 0.3  # the beams at the wall masked
+    masked = Percept(0.0, Extrema((), ()), p.ranges, ANGLES, ORIGIN, valid=valid)
+    points = np.array([[2.0, 0.0], [0.5, 0.0], [0.0, 2.0]])
+    assert visible(masked, points, 0.1).tolist() == [False, False, True]
+    assert visible(p, np.array([[4.0, 2.0]]), 0.1).tolist() == [True]  # open: 5 m beams

@@ -53,8 +53,10 @@ def line_offsets(xy: XY, mouth: XY, axis_rad: float) -> tuple[float, float]:
 
 def visible(percept: Percept, points: np.ndarray, clearance_m: float) -> np.ndarray:
     """Per odometry point (rows of ``points``): whether the straight line from PICO to it is
-    free, in the latest view, of anything nearer than ``clearance_m`` to it. A point outside
-    the laser's field of view is not."""
+    free, in the latest view, of anything nearer than ``clearance_m`` to it, and the beam
+    towards it usable and reading at least that far. A point outside the laser's field of view
+    is not; nor is one whose own beam is masked (averaging while PICO turns on the spot masks
+    beams, and a wall there would then block nothing)."""
     pose = percept.odometry
     rel = points - np.array([pose.x, pose.y])
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
@@ -68,7 +70,21 @@ def visible(percept: Percept, points: np.ndarray, clearance_m: float) -> np.ndar
     blocked = (along > 0.0) & (along < dist[:, None] + clearance_m) & (across < clearance_m)
     bearing = np.arctan2(fy, fx)
     in_view = (bearing >= angles[0]) & (bearing <= angles[-1]) if len(angles) else bearing < 0
-    return in_view & ~blocked.any(axis=1)
+    return in_view & ~blocked.any(axis=1) & _beam_reaches(percept, bearing, dist - clearance_m)
+
+
+def _beam_reaches(percept: Percept, bearing: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    # The beam nearest each bearing is not masked and reads at least ``dist`` (no return, +inf,
+    # reads beyond anything; a dropout, 0 or NaN, reads nothing).
+    angles = np.asarray(percept.angles)
+    if not len(angles):
+        return np.zeros(len(bearing), dtype=bool)
+    ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=0.0)
+    if percept.valid is not None and len(percept.valid) == len(angles):
+        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
+    step = (angles[-1] - angles[0]) / max(len(angles) - 1, 1)
+    i = np.clip(np.rint((bearing - angles[0]) / step), 0, len(angles) - 1).astype(int)
+    return ranges[i] >= dist
 
 
 @library.controller("drive_to_mouth")
