@@ -32,15 +32,22 @@ def wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
+def readable_ranges(percept: Percept) -> np.ndarray:
+    """The averaged ranges with what reads nothing as 0: beams masked as invalid, NaN
+    (no return, +inf, stays: it reads beyond anything)."""
+    ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=0.0, posinf=np.inf)
+    if percept.valid is not None and len(percept.valid) == len(percept.angles):
+        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
+    return ranges
+
+
 def scan_points(percept: Percept | None) -> tuple[np.ndarray, np.ndarray]:
     """The usable averaged ranges as points in PICO's frame: (along its heading, to its left), m
     (finite, positive and not masked as invalid beams)."""
     if percept is None or not len(percept.angles):
         return np.empty(0), np.empty(0)
-    ranges = np.asarray(percept.ranges, dtype=float)
+    ranges = readable_ranges(percept)
     usable = np.isfinite(ranges) & (ranges > 0)
-    if percept.valid is not None and len(percept.valid) == len(percept.angles):
-        usable &= np.asarray(percept.valid)
     r, a = ranges[usable], np.asarray(percept.angles)[usable]
     return r * np.cos(a), r * np.sin(a)
 

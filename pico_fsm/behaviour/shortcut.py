@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from pico_fsm.behaviour.geometry import scan_points, wrap_angle
+from pico_fsm.behaviour.geometry import readable_ranges, scan_points, wrap_angle
 from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
@@ -79,9 +79,7 @@ def _beam_reaches(percept: Percept, bearing: np.ndarray, dist: np.ndarray) -> np
     angles = np.asarray(percept.angles)
     if not len(angles):
         return np.zeros(len(bearing), dtype=bool)
-    ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=0.0)
-    if percept.valid is not None and len(percept.valid) == len(angles):
-        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
+    ranges = readable_ranges(percept)
     step = (angles[-1] - angles[0]) / max(len(angles) - 1, 1)
     i = np.clip(np.rint((bearing - angles[0]) / step), 0, len(angles) - 1).astype(int)
     return ranges[i] >= dist
