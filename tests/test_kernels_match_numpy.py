@@ -141,3 +141,58 @@ def test_safety_ranges_kernel_equals_numpy_near_wall_ends_and_dust() -> None:
             safety_ranges_numpy(averaged, angles, raw, None, 2.0, 0.03),
         )
     assert replaced > 100  # the cases do exercise the replacement
+
+
+def _open_bearing_numpy(p, beyond_m: float, min_deg: float, ranges) -> float | None:  # type: ignore[no-untyped-def]
+    """``controllers.open_bearing`` as it was in numpy (the reference of its kernel)."""
+    values = np.asarray(ranges, dtype=float)
+    far = np.nan_to_num(values, nan=0.0) > beyond_m
+    if p.valid is not None and len(p.valid) == len(far):
+        far &= np.asarray(p.valid)
+    if not far.any():
+        return None
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], far.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2]
+    k = int(np.argmax(ends - starts))
+    step = abs(float(p.angles[1] - p.angles[0]))
+    if (ends[k] - starts[k]) * step < np.radians(min_deg):
+        return None
+    return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_nearest_and_open_bearing_kernels_equal_numpy_with_inf_nan_and_masks(seed: int) -> None:
+    from types import SimpleNamespace
+
+    from pico_fsm.behaviour import controllers, geometry
+    from pico_fsm.messages import Extrema, Percept
+
+    rng = np.random.default_rng(seed)
+    n = ANGLES.size
+    checked = 0
+    for _ in range(60):
+        r = rng.uniform(0.1, 6.0, n)
+        for bad in (np.inf, np.nan, -np.inf, 0.0, 30.0):  # dropouts, outside, ties at the edge
+            r[rng.integers(0, n, int(rng.integers(0, 200)))] = bad
+        if rng.uniform() < 0.3:
+            r[:] = np.inf  # nothing at all
+        if rng.uniform() < 0.3:
+            r[rng.integers(0, n, 50)] = 1.0  # equal values: the first one wins
+        valid = rng.uniform(size=n) > 0.1 if rng.uniform() < 0.7 else None
+        p = Percept(t=0.0, extrema=Extrema((), ()), ranges=r, angles=ANGLES, valid=valid)
+        pico = SimpleNamespace(percept=p)
+        for lo, hi in ((-135.0, 135.0), (15.0, 135.0), (-20.0, 20.0), (-200.0, -150.0)):
+            beams = geometry.sector(ANGLES, np.radians(lo), np.radians(hi))
+            want = controllers._nearest_in_numpy(p, beams, r)
+            assert controllers.nearest_in(pico, lo, hi) == want  # type: ignore[arg-type]
+            checked += want is not None
+        biggest = float(np.finfo(float).max)
+        for beyond, least in ((20.0, 8.0), (3.0, 0.5), (np.inf, 1.0), (biggest, 0.0)):
+            want_b = _open_bearing_numpy(p, beyond, least, r)
+            assert controllers.open_bearing(pico, beyond, least) == want_b  # type: ignore[arg-type]
+        for view in (125.0, 45.0, 180.0):
+            strided = np.repeat(r, 2)[::2]  # the same values, not contiguous: numpy's path
+            assert not strided.flags.c_contiguous
+            fast = geometry.nearest_obstacle((), r, ANGLES, np.radians(view))
+            assert fast == geometry.nearest_obstacle((), strided, ANGLES, np.radians(view))
+    assert checked > 100

@@ -413,7 +413,26 @@ def nearest_in(
     if p is None or not len(p.angles):
         return None
     beams = sector(p.angles, math.radians(lo_deg), math.radians(hi_deg))
-    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)[beams]
+    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)
+    n = len(p.angles)
+    if values.ndim != 1 or len(values) != n:  # (not a scan's beams: numpy's own indexing)
+        return _nearest_in_numpy(p, beams, values)
+    from pico_fsm.perception._kernels import nearest_kernel
+
+    # One compiled pass: the first smallest finite valid range of the sector (np.argmin's)
+    use_valid = p.valid is not None and len(p.valid) == n
+    valid = np.asarray(p.valid, dtype=bool) if use_valid else _NO_MASK
+    i = nearest_kernel(np.ascontiguousarray(values), valid, use_valid, beams.start, beams.stop)
+    if i < 0:
+        return None
+    return float(p.angles[i]), float(values[i])
+
+
+_NO_MASK = np.ones(0, dtype=bool)
+
+
+def _nearest_in_numpy(p: Percept, beams: slice, values: np.ndarray) -> tuple[float, float] | None:
+    values = values[beams]
     if not values.size:
         return None
     usable = np.isfinite(values)
@@ -434,19 +453,18 @@ def open_bearing(
     p = pico.percept
     if p is None or len(p.angles) < 2:
         return None
-    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)
-    far = np.nan_to_num(values, nan=0.0) > beyond_m
-    if p.valid is not None and len(p.valid) == len(far):
-        far &= np.asarray(p.valid)
-    if not far.any():
+    from pico_fsm.perception._kernels import widest_run_kernel
+
+    values = np.ascontiguousarray(p.ranges if ranges is None else ranges, dtype=float)
+    use_valid = p.valid is not None and len(p.valid) == len(values)
+    valid = np.asarray(p.valid, dtype=bool) if use_valid else _NO_MASK
+    start, end = widest_run_kernel(values, valid, use_valid, float(beyond_m))
+    if start < 0:
         return None
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], far.astype(np.int8), [0]))))
-    starts, ends = edges[::2], edges[1::2]  # runs [start, end)
-    k = int(np.argmax(ends - starts))
     step = abs(float(p.angles[1] - p.angles[0]))
-    if (ends[k] - starts[k]) * step < math.radians(min_deg):
+    if (end - start) * step < math.radians(min_deg):
         return None
-    return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
+    return float(0.5 * (p.angles[start] + p.angles[end - 1]))
 
 
 def lane_blocked(

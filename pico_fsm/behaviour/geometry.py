@@ -241,8 +241,27 @@ def desired_heading(offset_m: float, beta_per_m: float, max_heading_rad: float) 
 
 def sector(angles: np.ndarray, lo_rad: float, hi_rad: float) -> slice:
     """The beams with lo <= angle <= hi, as a slice of the (ascending, as a scan's) angles."""
-    start = int(np.searchsorted(angles, lo_rad, side="left"))
-    return slice(start, max(start, int(np.searchsorted(angles, hi_rad, side="right"))))
+    memo = _SECTOR_MEMO
+    if memo.angles is not angles or len(memo.slices) > 64:
+        memo.angles, memo.slices = angles, {}
+    key = (lo_rad, hi_rad)
+    beams = memo.slices.get(key)
+    if beams is None:
+        start = int(np.searchsorted(angles, lo_rad, side="left"))
+        stop = max(start, int(np.searchsorted(angles, hi_rad, side="right")))
+        beams = memo.slices[key] = slice(start, stop)
+    return beams
+
+
+# The sectors of the latest angles array (a scan's, the same object every tick) by their
+# bounds: the controllers ask for the same few every tick.
+class _SectorMemo:
+    def __init__(self) -> None:
+        self.angles: np.ndarray | None = None
+        self.slices: dict[tuple[float, float], slice] = {}
+
+
+_SECTOR_MEMO = _SectorMemo()
 
 
 def fraction_beyond(
@@ -272,6 +291,14 @@ def nearest_obstacle(
     if view.size:
         start = int(view[0])
         contiguous = view.size == int(view[-1]) - start + 1  # ascending angles: a slice
+        if contiguous and _is_scan_array(ranges, len(angles)):
+            from pico_fsm.perception._kernels import nearest_kernel
+
+            # one compiled pass: np.argmin's first smallest finite range of the view
+            i = nearest_kernel(ranges, _NO_MASK, False, start, start + view.size)
+            if i >= 0 and (out is None or ranges[i] < out[1]):
+                out = (float(angles[i]), float(ranges[i]))
+            return out
         values = ranges[start : start + view.size] if contiguous else ranges[view]
         finite = np.isfinite(values)
         if not finite.all():
@@ -280,6 +307,20 @@ def nearest_obstacle(
         if np.isfinite(values[i]) and (out is None or values[i] < out[1]):
             out = (float(angles[view[i]]), float(values[i]))
     return out
+
+
+_NO_MASK = np.ones(0, dtype=bool)
+
+
+def _is_scan_array(values: np.ndarray, n: int) -> bool:
+    """Whether a compiled kernel takes ``values`` as they are: n contiguous float64s."""
+    return (
+        isinstance(values, np.ndarray)
+        and values.dtype == np.float64
+        and values.ndim == 1
+        and values.shape[0] == n
+        and values.flags.c_contiguous
+    )
 
 
 # The beams within ±view of ahead, per scanner geometry (the same angles array every tick).

@@ -314,3 +314,55 @@ def mean_rows_kernel(held: np.ndarray) -> np.ndarray:
             s += held[i, j]
         out[j] = s / k
     return out
+
+
+@njit(cache=True, nogil=True)
+def nearest_kernel(
+    values: np.ndarray, valid: np.ndarray, use_valid: bool, start: int, stop: int
+) -> int:
+    """The index in ``[start, stop)`` of the smallest finite value (and ``valid`` there, when
+    ``use_valid``), the first of equal ones; -1 if there is none. The same index as
+    ``np.argmin(np.where(usable, values[start:stop], np.inf))`` followed by its finite check
+    (``behaviour.controllers.nearest_in``, ``behaviour.geometry.nearest_obstacle``)."""
+    best = np.inf
+    at = -1
+    for i in range(start, stop):
+        v = values[i]
+        if v < best and math.isfinite(v) and (not use_valid or valid[i]):
+            best = v
+            at = i
+    return at
+
+
+@njit(cache=True, nogil=True)
+def widest_run_kernel(
+    values: np.ndarray, valid: np.ndarray, use_valid: bool, beyond: float
+) -> tuple[int, int]:
+    """(start, end) of the first longest run of beams whose ``np.nan_to_num`` value exceeds
+    ``beyond`` (and ``valid`` when ``use_valid``); (-1, -1) if no beam does
+    (``behaviour.controllers.open_bearing``)."""
+    big = 1.7976931348623157e308  # np.nan_to_num's +inf and -inf
+    best_s = -1
+    best_e = -1
+    run_s = -1
+    n = values.shape[0]
+    for i in range(n + 1):
+        far = False
+        if i < n:
+            v = values[i]
+            if v != v:
+                v = 0.0
+            elif v == np.inf:
+                v = big
+            elif v == -np.inf:
+                v = -big
+            far = v > beyond and (not use_valid or valid[i])
+        if far:
+            if run_s < 0:
+                run_s = i
+        elif run_s >= 0:
+            if best_s < 0 or i - run_s > best_e - best_s:
+                best_s = run_s
+                best_e = i
+            run_s = -1
+    return best_s, best_e
