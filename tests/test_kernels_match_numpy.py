@@ -196,3 +196,27 @@ def test_nearest_and_open_bearing_kernels_equal_numpy_with_inf_nan_and_masks(see
             fast = geometry.nearest_obstacle((), r, ANGLES, np.radians(view))
             assert fast == geometry.nearest_obstacle((), strided, ANGLES, np.radians(view))
     assert checked > 100
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_lane_kernel_equals_numpy_and_scan_points_are_shared_read_only(seed: int) -> None:
+    from pico_fsm.behaviour import controllers, geometry
+    from pico_fsm.messages import Extrema, Percept
+
+    rng = np.random.default_rng(seed)
+    n = ANGLES.size
+    seen = set()
+    for _ in range(40):
+        r = rng.uniform(0.1, 3.0, n)
+        r[rng.integers(0, n, 100)] = np.inf
+        r[rng.integers(0, n, 30)] = np.nan
+        valid = rng.uniform(size=n) > 0.05
+        p = Percept(t=0.0, extrema=Extrema((), ()), ranges=r, angles=ANGLES, valid=valid)
+        x, y = geometry.scan_points(p)
+        assert geometry.scan_points(p)[0] is x and not x.flags.writeable
+        for bearing in rng.uniform(-2.5, 2.5, 12):
+            for half, length in ((0.25, 1.5), (0.05, 0.5), (1.0, 4.0), (0.05, 0.05)):
+                want = controllers.lane_blocked_numpy(p, bearing, half, length)
+                assert controllers.lane_blocked(p, bearing, half, length) == want
+                seen.add(want)
+    assert seen == {0.0, 1.0, -1.0}

@@ -473,6 +473,19 @@ def lane_blocked(
     """The points seen in the lane ``half_width_m`` either side of the ray from PICO at
     ``bearing_rad`` (its frame), up to ``length_m`` along it: 0.0 none, else +1.0 when most lie
     left of the ray, -1.0 right."""
+    from pico_fsm.perception._kernels import lane_kernel
+
+    x, y = scan_points(percept)
+    c, s = math.cos(bearing_rad), math.sin(bearing_rad)
+    # one compiled pass: along = x c + y s, across = -x s + y c per point, and the sign of the
+    # sum of sign(across) over the points in the lane
+    return lane_kernel(x, y, c, s, float(half_width_m), float(length_m))
+
+
+def lane_blocked_numpy(
+    percept: Percept, bearing_rad: float, half_width_m: float, length_m: float
+) -> float:
+    """:func:`lane_blocked` in numpy (the reference its kernel is tested against)."""
     x, y = scan_points(percept)
     c, s = math.cos(bearing_rad), math.sin(bearing_rad)
     along, across = x * c + y * s, -x * s + y * c

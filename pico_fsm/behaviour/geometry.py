@@ -46,10 +46,27 @@ def scan_points(percept: Percept | None) -> tuple[np.ndarray, np.ndarray]:
     (finite, positive and not masked as invalid beams)."""
     if percept is None or not len(percept.angles):
         return np.empty(0), np.empty(0)
-    ranges = readable_ranges(percept)
-    usable = np.isfinite(ranges) & (ranges > 0)
-    r, a = ranges[usable], np.asarray(percept.angles)[usable]
-    return r * np.cos(a), r * np.sin(a)
+    memo = _POINTS_MEMO
+    if memo.percept is not percept or memo.points is None:
+        ranges = readable_ranges(percept)
+        usable = np.isfinite(ranges) & (ranges > 0)
+        r, a = ranges[usable], np.asarray(percept.angles)[usable]
+        x, y = r * np.cos(a), r * np.sin(a)
+        x.setflags(write=False)  # shared by every reader of this percept
+        y.setflags(write=False)
+        memo.percept, memo.points = percept, (x, y)
+    return memo.points
+
+
+# The scan points of the latest percept: the exit lanes, the shortcut's line of sight and
+# BackOff's rear check ask for them, several times a tick.
+class _PointsMemo:
+    def __init__(self) -> None:
+        self.percept: Percept | None = None
+        self.points: tuple[np.ndarray, np.ndarray] | None = None
+
+
+_POINTS_MEMO = _PointsMemo()
 
 
 def near_minima(minima: Iterable[Extremum], max_distance_m: float) -> tuple[Extremum, ...]:

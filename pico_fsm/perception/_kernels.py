@@ -366,3 +366,26 @@ def widest_run_kernel(
                 best_e = i
             run_s = -1
     return best_s, best_e
+
+
+@njit(cache=True, nogil=True)
+def lane_kernel(
+    x: np.ndarray, y: np.ndarray, c: float, s: float, half_width: float, length: float
+) -> float:
+    """``behaviour.controllers.lane_blocked`` over the scan points (x, y): 0.0 when no point
+    has 0 < along < length and |across| < half_width (along = x c + y s, across = -x s + y c),
+    else 1.0 when the signs of their ``across`` sum to >= 0, -1.0 otherwise."""
+    found = False
+    total = 0
+    for i in range(x.shape[0]):
+        along = x[i] * c + y[i] * s
+        across = -x[i] * s + y[i] * c
+        if along > 0.0 and along < length and abs(across) < half_width:
+            found = True
+            if across > 0.0:
+                total += 1
+            elif across < 0.0:
+                total -= 1
+    if not found:
+        return 0.0
+    return 1.0 if total >= 0 else -1.0
