@@ -220,3 +220,30 @@ def test_lane_kernel_equals_numpy_and_scan_points_are_shared_read_only(seed: int
                 assert controllers.lane_blocked(p, bearing, half, length) == want
                 seen.add(want)
     assert seen == {0.0, 1.0, -1.0}
+
+
+def test_interp_and_wall_foot_kernels_equal_numpy_with_inf_and_nan() -> None:
+    from pico_fsm.behaviour import geometry
+    from pico_fsm.messages import Extremum
+    from pico_fsm.perception._kernels import interp_kernel
+
+    rng = np.random.default_rng(11)
+    n = ANGLES.size
+    feet = 0
+    for _ in range(200):
+        r = rng.uniform(0.2, 4.0, n)
+        r[rng.integers(0, n, 60)] = np.inf
+        r[rng.integers(0, n, 20)] = np.nan
+        xs = np.concatenate([rng.uniform(ANGLES[0], ANGLES[-1], 30), ANGLES[[0, 1, 500, -1]]])
+        for x in xs:
+            want = float(np.interp(x, ANGLES, r))
+            got = interp_kernel(float(x), ANGLES, r)
+            assert got == want or (np.isnan(got) and np.isnan(want)), x
+        for i in rng.integers(0, n, 20):
+            m = Extremum(int(i), float(ANGLES[i]), float(r[i]) if np.isfinite(r[i]) else 1.0)
+            for span in (0.0, np.radians(10.0), np.radians(40.0)):
+                strided = np.repeat(r, 2)[::2]  # not contiguous: the numpy path
+                want_foot = geometry.is_wall_foot(m, strided, ANGLES, span)
+                assert geometry.is_wall_foot(m, r, ANGLES, span) == want_foot
+                feet += want_foot
+    assert feet > 0

@@ -159,6 +159,12 @@ def is_wall_foot(
     if span_rad <= 0.0:
         return True
     limit = m.distance / math.cos(span_rad) * (1.0 + tolerance)
+    n = len(angles)
+    if n >= 2 and _is_scan_array(ranges, n) and _is_scan_array(angles, n):
+        from pico_fsm.perception._kernels import foot_kernel
+
+        # the same test with np.interp's formula in one compiled call
+        return bool(foot_kernel(angles, ranges, float(m.angle), float(span_rad), limit))
     lo, hi = float(angles[0]), float(angles[-1])
     for a in (m.angle - span_rad, m.angle + span_rad):
         if not lo <= a <= hi:

@@ -389,3 +389,45 @@ def lane_kernel(
     if not found:
         return 0.0
     return 1.0 if total >= 0 else -1.0
+
+
+@njit(cache=True, nogil=True)
+def interp_kernel(x: float, xp: np.ndarray, fp: np.ndarray) -> float:
+    """``np.interp(x, xp, fp)`` for one ``x`` in ``[xp[0], xp[-1]]`` (ascending ``xp``), with
+    numpy's formula: the interval by binary search, ``fp[j]`` on a sample, else
+    slope·(x − xp[j]) + fp[j], from the other end when that is NaN."""
+    n = xp.shape[0]
+    lo, hi = 0, n
+    while lo < hi:  # the first index with xp[i] > x
+        mid = (lo + hi) >> 1
+        if xp[mid] <= x:
+            lo = mid + 1
+        else:
+            hi = mid
+    j = lo - 1
+    if j >= n - 1 or xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    res = slope * (x - xp[j]) + fp[j]
+    if math.isnan(res):
+        res = slope * (x - xp[j + 1]) + fp[j + 1]
+        if math.isnan(res) and fp[j] == fp[j + 1]:
+            res = fp[j]
+    return res
+
+
+@njit(cache=True, nogil=True)
+def foot_kernel(
+    angles: np.ndarray, ranges: np.ndarray, angle: float, span: float, limit: float
+) -> bool:
+    """``behaviour.geometry.is_wall_foot`` past its span check: both ``angle ± span`` inside
+    the scan and the ranges interpolated there (``np.interp``) at most ``limit``."""
+    lo = angles[0]
+    hi = angles[angles.shape[0] - 1]
+    for k in range(2):
+        a = angle - span if k == 0 else angle + span
+        if not (lo <= a <= hi):
+            return False
+        if interp_kernel(a, angles, ranges) > limit:
+            return False
+    return True
