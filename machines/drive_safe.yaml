@@ -402,17 +402,14 @@ transitions:
         # wall across, not the open room). The goal: a point of its lane before it, the nearest
         # of 0.5, 1, ... approach_widths corridor widths back whose way from PICO the laser sees
         # free, half_width_m either side (Safety's 0.30 m and a little), margin_m short of any
-        # wall (default_width_m until a corridor width is known). aim_at_sign: the same values.
+        # wall (default_width_m until a corridor width is known).
         params:
           {follow_signs: true, max_distance_m: 3.5, recent_s: 1.0, approach_widths: 1.5,
            opposite_widths: 1.3, half_width_m: 0.32, margin_m: 0.05, axis_tolerance_deg: 30.0,
            default_width_m: 1.0}
     before:
       - enter_room  # (in a room already: the same room, nothing changes)
-      - name: aim_at_sign
-        params:
-          {max_distance_m: 3.5, recent_s: 1.0, approach_widths: 1.5, opposite_widths: 1.3,
-           half_width_m: 0.32, margin_m: 0.05, axis_tolerance_deg: 30.0, default_width_m: 1.0}
+      - aim_at_sign  # the sign room_sign found
   - name: LookRound
     source: Room
     dest: RoomLook

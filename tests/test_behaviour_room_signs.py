@@ -82,6 +82,7 @@ def test_a_sign_not_seen_lately_or_too_far_does_not_count() -> None:
 
 def test_aiming_at_a_sign_uses_it_up_and_steers_to_its_goal_then_its_way() -> None:
     pico = pico_seeing(MOUTH_SIGN)
+    assert room_sign(pico)  # as the machine does: the condition finds, the action takes
     aim_at_sign(pico)
     assert pico.memory.sign_goal_xy is not None and pico.memory.sign_way_rad == 0.0
     assert pico.memory.signs_decided[-1]["obeyed"]
@@ -96,3 +97,12 @@ def test_aiming_at_a_sign_uses_it_up_and_steers_to_its_goal_then_its_way() -> No
     assert cmd.linear_x == 0.0 and cmd.angular_z != 0.0
     assert not facing_sign_way(pico)  # PICO faces -0.3 rad, the way is 0
     assert facing_sign_way(pico, tolerance_deg=20.0)
+
+
+def test_aiming_takes_only_what_room_sign_found_on_the_same_tick() -> None:
+    pico = pico_seeing(MOUTH_SIGN)
+    assert room_sign(pico)
+    assert pico.percept is not None  # a tick later: the finding is stale, nothing is aimed at
+    pico.percept = dataclasses.replace(pico.percept, t=pico.percept.t + 0.025)
+    aim_at_sign(pico)
+    assert pico.memory.sign_goal_xy is None and not pico.memory.signs_decided

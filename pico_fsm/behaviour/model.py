@@ -55,6 +55,9 @@ class Memory:
     # none decides twice) and what happened there (the run summary's signs.obeyed).
     signs_used: set[tuple[str, float, float]] = field(default_factory=set)
     signs_decided: list[dict[str, Any]] = field(default_factory=list)
+    # What ``room_sign`` found and when (simulated s; a RoomSign or None): the same tick's
+    # ``aim_at_sign`` takes it rather than searching again.
+    room_sign_found: tuple[float, Any] | None = None
     # A sign that decided in a room (``aim_at_sign``): the point to drive to, odometry m, and
     # the way to go from there (odometry yaw, rad); where and when PICO last looked round.
     sign_goal_xy: tuple[float, float] | None = None

@@ -272,11 +272,11 @@ def room_sign(
     default_width_m: float = 1.0,
 ) -> bool:
     """In a room, a sign in view says which way to leave it (:func:`room_sign_goal`);
-    ``follow_signs: false`` ignores signs in rooms."""
-    if not follow_signs:
-        return False
-    return (
-        room_sign_goal(
+    ``follow_signs: false`` ignores signs in rooms. What it found is kept for this tick's
+    ``aim_at_sign``."""
+    found = None
+    if follow_signs:
+        found = room_sign_goal(
             pico,
             max_distance_m,
             recent_s,
@@ -287,36 +287,17 @@ def room_sign(
             axis_tolerance_deg,
             default_width_m,
         )
-        is not None
-    )
+    pico.memory.room_sign_found = (pico.t, found)
+    return found is not None
 
 
 @library.action("aim_at_sign")
-def aim_at_sign(
-    pico: Pico,
-    max_distance_m: float = 3.5,
-    recent_s: float = 1.0,
-    approach_widths: float = 1.5,
-    opposite_widths: float = 1.3,
-    half_width_m: float = 0.32,
-    margin_m: float = 0.05,
-    axis_tolerance_deg: float = 30.0,
-    default_width_m: float = 1.0,
-) -> None:
-    """Take the sign ``room_sign`` found: remember its goal and way (``to_sign_goal``,
+def aim_at_sign(pico: Pico) -> None:
+    """Take the sign ``room_sign`` found this tick: remember its goal and way (``to_sign_goal``,
     ``turn_to_sign_way`` steer by them); it decides nowhere else (the summary's
     ``signs.decided``, obeyed: PICO goes the way it points)."""
-    found = room_sign_goal(
-        pico,
-        max_distance_m,
-        recent_s,
-        approach_widths,
-        opposite_widths,
-        half_width_m,
-        margin_m,
-        axis_tolerance_deg,
-        default_width_m,
-    )
+    seen = pico.memory.room_sign_found
+    found = seen[1] if seen is not None and seen[0] == pico.t else None
     if found is None or pico.percept is None:
         pico.memory.sign_goal_xy = pico.memory.sign_way_rad = None
         return
