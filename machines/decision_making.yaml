@@ -206,12 +206,13 @@ transitions:
     conditions: [at_crossing_centre]
 
   # Replaying: the way turns at a node exploring only saw (a crossing it drove through
-  # uncounted, a corner two views met at): turn within reach_m of it, a centre found or not.
+  # uncounted, a corner two views met at): turn there (at most ahead_m short of it, reach_m past
+  # or aside), a centre found or not.
   - name: PlannedTurn
     source: [DriveSafe_Normal, DriveSafe_EnterCrossing]
     dest: Turning
-    conditions: [{name: planned_turn, params: {reach_m: 0.25}}]
-    before: [mark_crossing, {name: take_planned_turn, params: {reach_m: 0.25}}]
+    conditions: [{name: planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
+    before: [mark_crossing, {name: take_planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
 
   - name: GoAhead
     source: AtCrossing

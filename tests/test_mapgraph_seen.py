@@ -153,7 +153,9 @@ def test_a_view_meeting_a_corridor_driven_across_it_splits_it_at_a_node_only_see
     # A replay turns there by position, a crossing centre found or not.
     plan = ReplayPlan([], graph=g.to_dict())
     assert plan.turn_due((2.5, 4.0), math.pi, reach_m=0.25) is None  # not there yet
-    due = plan.turn_due((2.1, 4.0), math.pi, reach_m=0.25)
+    assert plan.turn_due((2.1, 4.0), math.pi, reach_m=0.25) is None  # near, but still ahead
+    assert plan.turn_due((1.5, 4.0), math.pi, reach_m=0.25) is None  # far past it
+    due = plan.turn_due((1.99, 4.1), math.pi, reach_m=0.25)  # at it (a little aside)
     assert due is not None and due[1] == "left"  # heading west, south is its left
     plan.take_turn(due[0])
     assert plan.turn_due((2.0, 4.0), -0.5 * math.pi, reach_m=0.25) is None  # done

@@ -207,28 +207,29 @@ def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
     return pico.t - (pico.state_entered_t if since is None else since) > seconds
 
 
-def _turn_due(pico: Pico, reach_m: float) -> tuple[ReplayPlan, int, str] | None:
+def _turn_due(pico: Pico, reach_m: float, ahead_m: float) -> tuple[ReplayPlan, int, str] | None:
     p, plan = pico.percept, pico.mapper
     if p is None or not isinstance(plan, ReplayPlan):
         return None
-    due = plan.turn_due((p.odometry.x, p.odometry.y), p.odometry.yaw, reach_m)
+    due = plan.turn_due((p.odometry.x, p.odometry.y), p.odometry.yaw, reach_m, ahead_m)
     return None if due is None else (plan, *due)
 
 
 @library.condition("planned_turn")
-def planned_turn(pico: Pico, reach_m: float = 0.25) -> bool:
-    """Replaying: PICO is within ``reach_m`` of a node the way turns at that exploring only saw
-    (a crossing it drove through uncounted, or a corner two views met at): turn there by
-    odometry, whether or not a crossing centre is found."""
-    return _turn_due(pico, reach_m) is not None
+def planned_turn(pico: Pico, reach_m: float = 0.25, ahead_m: float = 0.02) -> bool:
+    """Replaying: PICO is at a node the way turns at that exploring only saw (a crossing it
+    drove through uncounted, or a corner two views met at) — at most ``ahead_m`` short of it,
+    at most ``reach_m`` past or aside: turn there by odometry, whether or not a crossing centre
+    is found."""
+    return _turn_due(pico, reach_m, ahead_m) is not None
 
 
 @library.action("take_planned_turn")
-def take_planned_turn(pico: Pico, reach_m: float = 0.25) -> None:
+def take_planned_turn(pico: Pico, reach_m: float = 0.25, ahead_m: float = 0.02) -> None:
     """The turn of ``planned_turn``: the direction to turn (Turning reads it), the plan's step
     done. The crossing's type is ``planned_turn`` (the summary's crossings list it so), which
     has no turn rules: the turn ends by odometry and the maze axis."""
-    due = _turn_due(pico, reach_m)
+    due = _turn_due(pico, reach_m, ahead_m)
     if due is None:
         return
     plan, step, direction = due
