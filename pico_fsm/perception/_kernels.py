@@ -6,6 +6,10 @@ exact minima; no fast-math), so the pipeline's output is bit-identical to the nu
 ``tests/test_perception_kernels.py`` checks it scan by scan. One call per stage instead of a
 dozen numpy calls: the stage's cost is the work, not the calls. Imported on the first
 ``Pipeline.process`` only, so short commands never import numba.
+
+The behaviour's per-tick scans of a percept live here too (the safety ranges, the crossing
+rules, the nearest range of a sector, the widest far run, a wall foot's interpolations, an exit
+lane's points): each against its numpy reference in ``tests/test_kernels_match_numpy.py``.
 """
 
 from __future__ import annotations
