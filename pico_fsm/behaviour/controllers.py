@@ -527,7 +527,8 @@ def follow_wall(
     first: it steers for the middle of that gap (ω = ``exit_gain`` · bearing) — where the lane
     to it (``exit_lane_m`` either side, the first ``exit_look_m``) is free; where a corner cuts
     into that lane, for the nearest bearing up to ``exit_bend_deg`` away from the corner whose
-    lane is free (past the corner first, then round it to the gap).
+    lane is free (past the corner first, then round it to the gap); with none free (the gap
+    seen round a bend) it follows the wall.
     """
     p = pico.percept
     if p is None:
@@ -551,11 +552,13 @@ def follow_wall(
     front = nearest_in(pico, -front_half_deg, front_half_deg, ranges)
     # The outside seen through a gap (the exit): make for it, whatever wall is followed.
     out = open_bearing(pico, exit_beyond_m, exit_min_deg, ranges)
+    # No free lane towards it (seen round a bend): the wall leads there, not a straight line
+    # into the bend's corner.
+    aim = None
     if out is not None and (front is None or front[1] >= front_stop_m):
         aim = clear_bearing(p, out, exit_lane_m, exit_look_m, exit_bend_deg)
-        return drive(
-            exit_gain * (out if aim is None else aim), speed_mps, max_angular_rps, slow_down
-        )
+    if aim is not None:
+        return drive(exit_gain * aim, speed_mps, max_angular_rps, slow_down)
     limit = front_stop_m if rounding else front_turn_m
     if front is not None and front[1] < limit:
         return Twist(linear_x=0.0, angular_z=-s * turn_rps)
