@@ -213,6 +213,28 @@ transitions:
     conditions: [{name: planned_turn, params: {reach_m: 0.25}}]
     before: [mark_crossing, {name: take_planned_turn, params: {reach_m: 0.25}}]
 
+  # Replaying, the plan can no longer be followed (pico_fsm/behaviour/fallback.py): a crossing
+  # without the opening the way leaves by, a dead end or a room the way does not cross (one
+  # crossed along its wall after its shortcut failed, ShortcutFailed), or longer on the way
+  # than margin_s plus seconds_per_m per metre of it. Explore from here as a first run does: a
+  # fresh Mapper, its start where PICO is, takes the plan's place, and the state begins again
+  # with it (the crossing chosen at, the dead end turned back from, the room followed round).
+  - name: LostAtCrossing
+    source: AtCrossing
+    dest: AtCrossing
+    conditions: [{name: replay_lost, params: &lost {seconds_per_m: 12.0, margin_s: 60.0}}]
+    before: [{name: explore_instead, params: *lost}]
+  - name: LostAtDeadEnd
+    source: TurnBack
+    dest: TurnBack
+    conditions: [{name: replay_lost, params: *lost}]
+    before: [{name: explore_instead, params: *lost}]
+  - name: LostInRoom
+    source: DriveSafe_Room
+    dest: DriveSafe_Room
+    conditions: [{name: replay_lost, params: *lost}]
+    before: [forget_room_track, {name: explore_instead, params: *lost}]
+
   - name: GoAhead
     source: AtCrossing
     dest: DriveSafe_ExitCrossing

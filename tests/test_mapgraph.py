@@ -233,6 +233,31 @@ def test_the_mapper_tells_the_graph_when_pico_crosses_a_room() -> None:
     assert plan.room_target is None
 
 
+def test_back_from_a_dead_end_into_the_room_it_left_is_that_room_however_far_along() -> None:
+    # A start room left west by its mouth at (3.4, 0.8); the corridor ends 2.6 m on and PICO,
+    # back east, sees the room begin at (2.25, 0.75), 1.15 m before the mouth (a wide corridor):
+    # that is the room it left, not a new room behind a mouth reached heading away from it.
+    # Then along its wall north and out by a mouth at (0.5, 3.5) north, and out.
+    g = MapGraph((2.5, 2.6), start_heading=S)
+    g.enter_room((2.5, 2.6), S, start=True)
+    g.trace((3.5, 1.2))
+    g.leave_room((3.4, 0.8), W)
+    g.dead_end()
+    g.enter_room((2.25, 0.75), E)
+    for xy in [(4.5, 1.0), (4.5, 4.2), (1.5, 4.2), (1.5, 3.0)]:
+        g.trace(xy)
+    g.leave_room((0.5, 3.5), N)
+    g.exit_at((0.5, 6.0))
+    assert {g.nodes[i].room for i in range(len(g.nodes)) if g.nodes[i].room is not None} == {0}
+    way = g.shortest_way()
+    assert way is not None
+    (crossing,) = way.room_crossings  # start, the mouth left by and back, the far mouth
+    assert g.nodes[crossing.nodes[-1]].xy == (0.5, 3.5)
+    plan = ReplayPlan([], graph=g.to_dict())
+    (room,) = plan.rooms
+    assert room.entry_xy == (2.5, 2.6) and room.xy == (0.5, 3.5) and room.out == N
+
+
 @pytest.mark.parametrize(
     ("broken", "message"),
     [

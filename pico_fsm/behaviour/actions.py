@@ -19,6 +19,7 @@ from pico_fsm.behaviour.geometry import (
 )
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
+from pico_fsm.behaviour.replay import ReplayError, ReplayPlan
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
 
 log = logging.getLogger(__name__)
@@ -176,7 +177,12 @@ def choose_direction(
         )
         if sign is not None and not set(prefer) & set(options):  # open space comes first
             prefer = [sign[0]]
-        choice = mapper.choose(strategy, prefer=prefer)
+        try:
+            choice = mapper.choose(strategy, prefer=prefer)
+        except ReplayError as lost:  # the plan does not fit this crossing: LostAtCrossing
+            assert isinstance(mapper, ReplayPlan)
+            mapper.lose(str(lost))
+            choice = _by_strategy(pico, strategy, options) if options else "back"
         mapper.turned(choice)
     elif options:
         way = sign[0] if sign is not None else None

@@ -4,7 +4,15 @@
 
 from __future__ import annotations
 
-from pico_fsm.behaviour import actions, conditions, controllers, shortcut, signs, views  # noqa: F401
+from pico_fsm.behaviour import (  # noqa: F401
+    actions,
+    conditions,
+    controllers,
+    fallback,
+    shortcut,
+    signs,
+    views,
+)
 from pico_fsm.behaviour.registry import DRIVE, DRIVE_VALUES, library
 
 __all__ = ["DRIVE", "DRIVE_VALUES", "library"]

@@ -181,6 +181,17 @@ def _opposite(heading: int) -> int:
     return (heading + 2) % 4
 
 
+def _back_along(dep: _Departure, mouth: XY, xy: XY, heading: int, tolerance_m: float) -> bool:
+    # Turned round by a dead end on the corridor a room was left by, PICO is back at the room
+    # heading the other way, within ``tolerance_m`` of that corridor's line: the same room and
+    # mouth, wherever along the line it is taken to begin this time (a wide corridor is seen as
+    # room some way into it). Else the room would be a new one behind a mouth reached heading
+    # away from it, a way no replay can drive.
+    rel = (xy[0] - mouth[0], xy[1] - mouth[1])
+    across = abs(_along(rel, (dep.leaves + 1) % 4))
+    return dep.turned_back and heading == _opposite(dep.leaves) and across <= tolerance_m
+
+
 def passage_length_m(a: XY | None, b: XY | None, straight: bool) -> float:
     """The length of a passage between node positions: straight, or with bends (the sum of the
     axis distances); 0 m when an end has no position."""
@@ -302,7 +313,11 @@ class MapGraph:
         elif (
             left_by is not None
             and left_xy is not None
-            and math.dist(xy, left_xy) <= 2 * tolerance_m
+            and dep is not None
+            and (
+                math.dist(xy, left_xy) <= 2 * tolerance_m
+                or _back_along(dep, left_xy, xy, heading, tolerance_m)
+            )
         ):
             node = left_by  # back into the room by the mouth it left by: no passage
         else:

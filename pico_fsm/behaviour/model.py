@@ -50,6 +50,9 @@ class Memory:
     # When the replay began crossing a room to its mouth (``start_shortcut``), simulated s:
     # Safety interrupting ToMouth does not restart ShortcutFailed's clock.
     shortcut_since_t: float | None = None
+    # Why the replay's plan could no longer be followed, once it could not (``explore_instead``:
+    # an exploring Mapper took its place); "" while replaying on plan, or exploring.
+    replay_lost: str = ""
     time_limit_s: float | None = None  # the run's limit (set by the episode), simulated s
     # Arrow signs (pico_fsm.behaviour.signs): those that decided at a crossing (a key each, so
     # none decides twice) and what happened there (the run summary's signs.obeyed).

@@ -165,6 +165,25 @@ class ReplayPlan:
         self._rooms_used: set[int] = set()  # rooms crossed (or given up)
         self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
+        self._lost = ""  # why the plan cannot be followed any more ("": it can)
+
+    @property
+    def lost(self) -> str:
+        """Why the plan can no longer be followed ("" while it can): a crossing without the
+        way's opening, a dead end or a room off the way, the shortcut across a room given up.
+        Decision Making then explores from where PICO is (``replay_lost``)."""
+        return self._lost
+
+    def lose(self, why: str) -> None:
+        """The plan cannot be followed any more (the first reason is kept)."""
+        if not self._lost:
+            log.debug("replay: lost, %s", why)
+            self._lost = why
+
+    @property
+    def way_length_m(self) -> float | None:
+        """The length of the way over the mapped graph (None: the tree path is driven)."""
+        return None if self.way is None or self._by_position is None else self.way.length_m
 
     @property
     def nodes(self) -> list[list[int]]:
@@ -284,9 +303,9 @@ class ReplayPlan:
         self._arrived = None
 
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
-        # The solution has no dead end, but following a room's wall goes into every mouth (the
-        # replay drives rooms as exploring did): turn back and follow on.
-        log.debug("replay: a dead end at %s (a room's mouth followed into); back", position_xy)
+        # The solution has no dead end: PICO is off the way (a room crossed along its wall
+        # since its shortcut failed, a turn taken wrong) or misread a crossing.
+        self.lose(f"a dead end at {_fmt(position_xy)}, off the way")
         self._current = None
 
     @property
@@ -303,7 +322,7 @@ class ReplayPlan:
         unused = [None if i in self._rooms_used else r.entry_xy for i, r in enumerate(self.rooms)]
         found = find_revisit(xy, unused, 2.0 * self.loop_tolerance_m)
         if found is None:
-            log.debug("replay: a room at %s not on the way; along its wall", xy)
+            self.lose(f"a room at {_fmt(xy)} the way does not cross")
             return
         self._rooms_used.add(found.node_index)
         self._room_target = replace(self.rooms[found.node_index], reached=0, aim=0)
@@ -324,6 +343,10 @@ class ReplayPlan:
 
     def poses(self) -> list[list[float] | None]:
         return []  # the summary's final_map_poses are exploring's
+
+
+def _fmt(xy: XY | None) -> str:
+    return "?" if xy is None else f"({xy[0]:.2f}, {xy[1]:.2f}) m"
 
 
 TOWARD_AHEAD = 0.3  # cosine: a next stop this much ahead or more keeps a replay straight on

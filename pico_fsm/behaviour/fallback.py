@@ -1,0 +1,62 @@
+"""A lost replay explores: when the stored way can no longer be followed, Decision Making goes
+on as a first run does (``machines/decision_making.yaml``'s ``LostAtCrossing``,
+``LostAtDeadEnd``, ``LostInRoom``).
+
+The replay plan (``pico_fsm.behaviour.replay.ReplayPlan``) says when it is lost
+(``ReplayPlan.lost``): a crossing without the opening the way leaves by, a dead end or a room the
+way does not cross (a room crossed along its wall after its shortcut failed is one), or — the
+net under everything else — the replay has taken far longer than its way's length needs
+(``replay_lost``'s ``seconds_per_m`` and ``margin_s``). ``explore_instead`` then puts a fresh
+exploring Mapper in the plan's place, its start where PICO is: the strategy and the Mapper's
+rules (dead ends, loops, rooms) take it out from there, never wandering to the time limit on a
+plan that no longer fits the maze.
+"""
+
+from __future__ import annotations
+
+import logging
+
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.registry import library
+from pico_fsm.behaviour.replay import ReplayPlan
+
+log = logging.getLogger(__name__)
+
+
+def lost_reason(pico: Pico, seconds_per_m: float, margin_s: float) -> str:
+    """Why the replay PICO drives cannot be followed any more ("": it can, or no replay)."""
+    plan = pico.mapper
+    if not isinstance(plan, ReplayPlan):
+        return ""
+    if plan.lost:
+        return plan.lost
+    length = plan.way_length_m
+    if length is not None and pico.t > margin_s + seconds_per_m * length:
+        return f"{pico.t:.1f} s on a way of {length:.1f} m"
+    return ""
+
+
+@library.condition("replay_lost")
+def replay_lost(pico: Pico, seconds_per_m: float = 12.0, margin_s: float = 60.0) -> bool:
+    """Replaying, the plan can no longer be followed: it says so (a crossing without the way's
+    opening, a dead end or a room off the way), or the run has taken longer than ``margin_s``
+    plus ``seconds_per_m`` per metre of the way (a replay drives about 4 s a metre)."""
+    return bool(lost_reason(pico, seconds_per_m, margin_s))
+
+
+@library.action("explore_instead")
+def explore_instead(pico: Pico, seconds_per_m: float = 12.0, margin_s: float = 60.0) -> None:
+    """The replay is lost (``replay_lost``, the same parameters): a fresh exploring Mapper takes
+    its place, its start where PICO is now, heading as it heads (the strategy is
+    ``choose_direction``'s at the next crossing)."""
+    why = lost_reason(pico, seconds_per_m, margin_s)
+    if not why:
+        return
+    mapper = Mapper(rng=pico.memory.rng)
+    if pico.percept is not None:
+        pose = pico.percept.odometry
+        mapper.reset(start_xy=(pose.x, pose.y), start_yaw_rad=pose.yaw)
+    pico.mapper = mapper
+    pico.memory.replay_lost = why
+    log.info("t=%.3f replay lost (%s): exploring from here", pico.t, why)

@@ -1,0 +1,120 @@
+"""A lost replay explores (``machines/decision_making.yaml``'s LostAtCrossing, LostAtDeadEnd,
+LostInRoom; ``pico_fsm/behaviour/fallback.py``): the way recorded in one maze is replayed in a
+maze that differs from it, and PICO still gets out, without a contact."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from pico_fsm.behaviour.fallback import explore_instead, replay_lost
+from pico_fsm.behaviour.mapgraph import MapGraph
+from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.replay import ReplayPlan
+from pico_fsm.messages import Extrema, Percept, Pose
+from pico_fsm.run import Session, run_episode
+from pico_fsm.sim.maze import load_maze
+
+# A T off the start corridor; both its arms lead round a block to the exit in the top wall.
+# Right-first exploring goes right. Below, the same maze with the right arm walled off.
+RING = """\
+name: {name}
+cell_size_m: 1.0
+wall_thickness_m: 0.1
+grid: |
+  o---o   o---o
+  |           |
+  o   o---o{top}o
+  |   |   |   |
+  o   o---o   o
+  |{t}|
+  o---o   o---o
+      | ^ |
+      o---o
+"""
+
+
+def _maze(tmp_path: Path, name: str, top: str = "   ", t: str = " " * 11) -> Any:
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(RING.format(name=name, top=top, t=t))
+    return load_maze(path)
+
+
+def _replay_in(explored: Any, replayed: Any, seed: int = 0) -> Any:
+    first = run_episode(Session.build(explored, seed=seed)).summary()
+    assert first["solved"] and first["mapped_graph"]["exit"] is not None
+    return run_episode(
+        Session.build(
+            replayed,
+            seed=seed,
+            replay=first["final_map"],
+            replay_poses=first["final_map_poses"],
+            replay_graph=first["mapped_graph"],
+        )
+    )
+
+
+def _fired(episode: Any, name: str) -> int:
+    return sum(n for key, n in episode.transitions_fired.items() if key.endswith(name))
+
+
+def test_a_crossing_without_the_way_s_opening_is_explored_from_and_pico_gets_out(
+    tmp_path: Path,
+) -> None:
+    # The T's right arm is walled off: the crossing is a left corner, the plan's "right" is no
+    # opening of it (before: ReplayError, the run ended with reason "error" there).
+    episode = _replay_in(_maze(tmp_path, "ring"), _maze(tmp_path, "ring_t", t="       |   "))
+    assert _fired(episode, "AtCrossing→AtCrossing") == 1
+    assert episode.solved and episode.reason == "exit"
+    assert not episode.collisions
+
+
+def test_a_dead_end_on_the_way_is_explored_from_and_pico_gets_out(tmp_path: Path) -> None:
+    # The right arm ends below the top row: the replay meets a dead end on its way.
+    episode = _replay_in(_maze(tmp_path, "ring"), _maze(tmp_path, "ring_shut", top="---"))
+    assert _fired(episode, "TurnBack→TurnBack") == 1
+    assert episode.solved and not episode.collisions
+
+
+def _plan_with_way() -> ReplayPlan:
+    g = MapGraph((0.0, 0.0), start_heading=1)
+    g.arrive((0.0, 2.0), 1, [3, 1, 1, 0])
+    g.leave(0)
+    g.exit_at((3.0, 2.0))
+    return ReplayPlan([], graph=g.to_dict())
+
+
+def _pico(plan: Any, t: float) -> Pico:
+    angles = np.linspace(-2.0, 2.0, 9)
+    ranges = np.full(angles.size, 5.0)
+    percept = Percept(t, Extrema((), ()), ranges, angles, Pose(0.0, 1.0, 0.5))
+    return Pico(percept=percept, mapper=plan)
+
+
+def test_the_plan_is_lost_off_its_way_and_overdue_on_it() -> None:
+    plan = _plan_with_way()
+    assert plan.way_length_m == pytest.approx(5.0)
+    assert not replay_lost(_pico(plan, 10.0))
+    # far longer on the way than its 5 m need: 60 s + 12 s/m × 5 m
+    assert not replay_lost(_pico(plan, 119.0)) and replay_lost(_pico(plan, 121.0))
+    plan.enter_room((5.0, 5.0))  # a room the way does not cross
+    assert "room" in plan.lost and replay_lost(_pico(plan, 10.0))
+    other = _plan_with_way()
+    other.dead_end((0.0, 1.0))
+    assert "dead end" in other.lost
+    assert not replay_lost(_pico(Mapper(), 1000.0))  # exploring is never lost
+
+
+def test_explore_instead_puts_an_exploring_mapper_in_the_plan_s_place() -> None:
+    plan = _plan_with_way()
+    pico = _pico(plan, 5.0)
+    explore_instead(pico)
+    assert pico.mapper is plan  # not lost: nothing changes
+    plan.dead_end((0.0, 1.0))
+    explore_instead(pico)
+    assert isinstance(pico.mapper, Mapper) and "dead end" in pico.memory.replay_lost
+    assert pico.mapper.positions() == [(0.0, 1.0)]  # its start: where PICO is
