@@ -255,6 +255,20 @@ transitions:
         # reads more than corner_margin_m nearer, that is used instead (a dust burst is narrower).
         params: {safety_distance_m: 0.30, raw_window_deg: 5.0, corner_margin_m: 0.08}
 
+  # Replaying: PICO has come past_m into the way's next room by the mouth exploring entered it
+  # by (within max_off_m of its line, max_heading_deg of its heading, up to max_along_m in), or
+  # is within near_m of that mouth heading any way (turned round in a bend there), whether or
+  # not it sees a room this time (a room's mouth onto a crossing looks like one): straight
+  # across it to its mouth, as Shortcut does.
+  - name: PlannedRoom
+    source: [Normal, EnterCrossing, ExitCrossing]
+    dest: ToMouth
+    conditions:
+      - name: planned_room
+        params: &room_due
+          {past_m: 0.2, max_along_m: 1.2, max_off_m: 0.5, max_heading_deg: 45.0, near_m: 0.3}
+    before: [{name: take_planned_room, params: *room_due}, start_shortcut]
+
   # Spawned where there is no wall pair (the start room of a course maze): a room from the start.
   - name: StartInRoom
     source: Normal

@@ -13,7 +13,9 @@ from pico_fsm.behaviour.shortcut import (
     crossing_overdue,
     drive_to_mouth,
     line_offsets,
+    planned_room,
     start_shortcut,
+    take_planned_room,
     visible,
 )
 from pico_fsm.messages import Extrema, Percept, Pose
@@ -114,3 +116,25 @@ def test_a_wall_whose_beams_are_masked_still_hides_what_is_behind_it() -> None:
     points = np.array([[2.0, 0.0], [0.5, 0.0], [0.0, 2.0]])
     assert visible(masked, points, 0.1).tolist() == [False, False, True]
     assert visible(p, np.array([[4.0, 2.0]]), 0.1).tolist() == [True]  # open: 5 m beams
+
+
+def test_the_way_s_room_is_crossed_by_position_when_it_is_not_seen_as_one() -> None:
+    # Exploring came into the room by a mouth at (0, 0) heading east; its mouth out is north.
+    room = RoomTarget(((0.0, 0.0), (1.0, 0.5), (2.0, 2.0)), 0, 1)
+    plan = ReplayPlan([])
+    plan.rooms = [room]
+
+    def at(x: float, y: float, yaw: float = 0.0) -> Pico:
+        return Pico(percept=wall_ahead_percept(5.0, Pose(x, y, yaw)), mapper=plan)
+
+    assert not planned_room(at(-0.4, 0.0))  # not yet in
+    assert planned_room(at(0.1, -0.2, -2.0))  # near the mouth, turned in a bend there
+    assert not planned_room(at(0.5, 0.7))  # off the mouth's line
+    assert not planned_room(at(1.5, 0.0))  # farther in than max_along_m
+    assert not planned_room(at(0.5, 0.4, math.pi))  # ... heading out of it, off the mouth
+    pico = at(0.5, 0.1)
+    assert planned_room(pico) and plan.room_target is None
+    take_planned_room(pico)
+    assert plan.room_target is not None and plan.room_target.xy == (2.0, 2.0)
+    plan.leave_room((2.0, 2.0))
+    assert not planned_room(at(0.5, 0.1))  # crossed once

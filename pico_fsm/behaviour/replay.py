@@ -324,10 +324,47 @@ class ReplayPlan:
         if found is None:
             self.lose(f"a room at {_fmt(xy)} the way does not cross")
             return
-        self._rooms_used.add(found.node_index)
-        self._room_target = replace(self.rooms[found.node_index], reached=0, aim=0)
+        self.cross_room(found.node_index)
+
+    def room_due(
+        self,
+        xy: XY,
+        heading_rad: float,
+        past_m: float,
+        max_along_m: float,
+        max_off_m: float,
+        max_heading_deg: float,
+        near_m: float = 0.0,
+    ) -> int | None:
+        """The way's room (index) PICO, heading ``heading_rad``, has come into by the mouth
+        exploring entered it by — ``past_m`` to ``max_along_m`` past that mouth along the way
+        in, within ``max_off_m`` of its line and ``max_heading_deg`` of its heading, or within
+        ``near_m`` of the mouth heading any way (turned in a bend there) — and not crossed
+        yet; None: none (a start room, whose spawn is no mouth, never is)."""
+        if self._room_target is not None:
+            return None
+        for i, room in enumerate(self.rooms):
+            if i in self._rooms_used or room.entry_heading is None:
+                continue
+            axis = room.entry_heading * 0.5 * math.pi
+            off = math.remainder(heading_rad - axis, 2.0 * math.pi)
+            dx, dy = xy[0] - room.entry_xy[0], xy[1] - room.entry_xy[1]
+            along = dx * math.cos(axis) + dy * math.sin(axis)
+            across = -dx * math.sin(axis) + dy * math.cos(axis)
+            if math.hypot(dx, dy) <= near_m or (
+                past_m <= along <= max_along_m
+                and abs(across) <= max_off_m
+                and abs(off) <= math.radians(max_heading_deg)
+            ):
+                return i
+        return None
+
+    def cross_room(self, index: int) -> None:
+        """Cross the way's room ``index`` (``room_due``) to its mouth now."""
+        self._rooms_used.add(index)
+        self._room_target = replace(self.rooms[index], reached=0, aim=0)
         self._progress = max(self._progress, self._room_target.order)
-        log.debug("replay: across the room from %s to the mouth %s", xy, self._room_target.xy)
+        log.debug("replay: the room at %s by position: to its mouth", self._room_target.entry_xy)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (or the crossing given up): no mouth to make for any more."""

@@ -235,3 +235,52 @@ def take_planned_turn(pico: Pico, reach_m: float = 0.25) -> None:
     plan.take_turn(step)
     pico.memory.crossing = PLANNED_TURN
     pico.memory.turn_choice = direction
+
+
+def _room_due(
+    pico: Pico,
+    past_m: float,
+    max_along_m: float,
+    max_off_m: float,
+    max_heading_deg: float,
+    near_m: float,
+) -> tuple[ReplayPlan, int] | None:
+    p, plan = pico.percept, pico.mapper
+    if p is None or not isinstance(plan, ReplayPlan):
+        return None
+    xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
+    due = plan.room_due(xy, yaw, past_m, max_along_m, max_off_m, max_heading_deg, near_m)
+    return None if due is None else (plan, due)
+
+
+@library.condition("planned_room")
+def planned_room(
+    pico: Pico,
+    past_m: float = 0.2,
+    max_along_m: float = 1.2,
+    max_off_m: float = 0.5,
+    max_heading_deg: float = 45.0,
+    near_m: float = 0.3,
+) -> bool:
+    """Replaying: PICO is ``past_m`` to ``max_along_m`` into the way's next room, past the
+    mouth exploring came into it by (within ``max_off_m`` of its line and ``max_heading_deg`` of
+    its heading), or within ``near_m`` of that mouth heading any way (a bend there), whether or
+    not it sees a room there this time."""
+    return _room_due(pico, past_m, max_along_m, max_off_m, max_heading_deg, near_m) is not None
+
+
+@library.action("take_planned_room")
+def take_planned_room(
+    pico: Pico,
+    past_m: float = 0.2,
+    max_along_m: float = 1.2,
+    max_off_m: float = 0.5,
+    max_heading_deg: float = 45.0,
+    near_m: float = 0.3,
+) -> None:
+    """The room of ``planned_room`` (the same parameters): the plan crosses it to its mouth
+    (``ToMouth`` reads the target)."""
+    due = _room_due(pico, past_m, max_along_m, max_off_m, max_heading_deg, near_m)
+    if due is not None:
+        plan, room = due
+        plan.cross_room(room)
