@@ -116,6 +116,10 @@ class ReplayPlan:
     With ``graph`` (``Mapper.graph``, or the summary's ``mapped_graph`` dict) that has an exit
     edge, the positioned steps are those of the shortest way over the graph instead of the
     tree path in ``final_map``: each crossing on it is left by the heading the way leaves it by.
+
+    Where the maze is not as the plan has it (a crossing without the way's opening, a dead end
+    or a room off the way, a room's shortcut given up) the plan is ``lost``: Decision Making
+    then explores from there (``pico_fsm.behaviour.fallback``).
     """
 
     def __init__(
@@ -373,7 +377,7 @@ class ReplayPlan:
         self._rooms_used.add(index)
         self._room_target = replace(self.rooms[index], reached=0, aim=0)
         self._progress = max(self._progress, self._room_target.order)
-        log.debug("replay: the room at %s by position: to its mouth", self._room_target.entry_xy)
+        log.debug("replay: across the room at %s to its mouth", self._room_target.entry_xy)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (or the crossing given up): no mouth to make for any more."""
