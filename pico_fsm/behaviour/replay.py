@@ -116,6 +116,10 @@ class ReplayPlan:
     With ``graph`` (``Mapper.graph``, or the summary's ``mapped_graph`` dict) that has an exit
     edge, the positioned steps are those of the shortest way over the graph instead of the
     tree path in ``final_map``: each crossing on it is left by the heading the way leaves it by.
+
+    Where the maze is not as the plan has it (a crossing without the way's opening, a dead end
+    or a room off the way, a room's shortcut given up) the plan is ``lost``: Decision Making
+    then explores from there (``pico_fsm.behaviour.fallback``).
     """
 
     def __init__(
@@ -165,6 +169,25 @@ class ReplayPlan:
         self._rooms_used: set[int] = set()  # rooms crossed (or given up)
         self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
+        self._lost = ""  # why the plan cannot be followed any more ("": it can)
+
+    @property
+    def lost(self) -> str:
+        """Why the plan can no longer be followed ("" while it can): a crossing without the
+        way's opening, a dead end or a room off the way, the shortcut across a room given up.
+        Decision Making then explores from where PICO is (``replay_lost``)."""
+        return self._lost
+
+    def lose(self, why: str) -> None:
+        """The plan cannot be followed any more (the first reason is kept)."""
+        if not self._lost:
+            log.debug("replay: lost, %s", why)
+            self._lost = why
+
+    @property
+    def way_length_m(self) -> float | None:
+        """The length of the way over the mapped graph (None: the tree path is driven)."""
+        return None if self.way is None or self._by_position is None else self.way.length_m
 
     @property
     def nodes(self) -> list[list[int]]:
@@ -293,9 +316,9 @@ class ReplayPlan:
         self._arrived = None
 
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
-        # The solution has no dead end, but following a room's wall goes into every mouth (the
-        # replay drives rooms as exploring did): turn back and follow on.
-        log.debug("replay: a dead end at %s (a room's mouth followed into); back", position_xy)
+        # The solution has no dead end: PICO is off the way (a room crossed along its wall
+        # since its shortcut failed, a turn taken wrong) or misread a crossing.
+        self.lose(f"a dead end at {_fmt(position_xy)}, off the way")
         self._current = None
 
     @property
@@ -312,12 +335,49 @@ class ReplayPlan:
         unused = [None if i in self._rooms_used else r.entry_xy for i, r in enumerate(self.rooms)]
         found = find_revisit(xy, unused, 2.0 * self.loop_tolerance_m)
         if found is None:
-            log.debug("replay: a room at %s not on the way; along its wall", xy)
+            self.lose(f"a room at {_fmt(xy)} the way does not cross")
             return
-        self._rooms_used.add(found.node_index)
-        self._room_target = replace(self.rooms[found.node_index], reached=0, aim=0)
+        self.cross_room(found.node_index)
+
+    def room_due(
+        self,
+        xy: XY,
+        heading_rad: float,
+        past_m: float,
+        max_along_m: float,
+        max_off_m: float,
+        max_heading_deg: float,
+        near_m: float = 0.0,
+    ) -> int | None:
+        """The way's room (index) PICO, heading ``heading_rad``, has come into by the mouth
+        exploring entered it by — ``past_m`` to ``max_along_m`` past that mouth along the way
+        in, within ``max_off_m`` of its line and ``max_heading_deg`` of its heading, or within
+        ``near_m`` of the mouth heading any way (turned in a bend there) — and not crossed
+        yet; None: none (a start room, whose spawn is no mouth, never is)."""
+        if self._room_target is not None:
+            return None
+        for i, room in enumerate(self.rooms):
+            if i in self._rooms_used or room.entry_heading is None:
+                continue
+            axis = room.entry_heading * 0.5 * math.pi
+            off = math.remainder(heading_rad - axis, 2.0 * math.pi)
+            dx, dy = xy[0] - room.entry_xy[0], xy[1] - room.entry_xy[1]
+            along = dx * math.cos(axis) + dy * math.sin(axis)
+            across = -dx * math.sin(axis) + dy * math.cos(axis)
+            if math.hypot(dx, dy) <= near_m or (
+                past_m <= along <= max_along_m
+                and abs(across) <= max_off_m
+                and abs(off) <= math.radians(max_heading_deg)
+            ):
+                return i
+        return None
+
+    def cross_room(self, index: int) -> None:
+        """Cross the way's room ``index`` (``room_due``) to its mouth now."""
+        self._rooms_used.add(index)
+        self._room_target = replace(self.rooms[index], reached=0, aim=0)
         self._progress = max(self._progress, self._room_target.order)
-        log.debug("replay: across the room from %s to the mouth %s", xy, self._room_target.xy)
+        log.debug("replay: across the room at %s to its mouth", self._room_target.entry_xy)
 
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (or the crossing given up): no mouth to make for any more."""
@@ -333,6 +393,10 @@ class ReplayPlan:
 
     def poses(self) -> list[list[float] | None]:
         return []  # the summary's final_map_poses are exploring's
+
+
+def _fmt(xy: XY | None) -> str:
+    return "?" if xy is None else f"({xy[0]:.2f}, {xy[1]:.2f}) m"
 
 
 TOWARD_AHEAD = 0.3  # cosine: a next stop this much ahead or more keeps a replay straight on
