@@ -43,6 +43,9 @@ defaults:
     wide_depth_max: 2.4
     wide_span: 1.5
     flat_tolerance_m: 0.08
+    # ... and the maze axis PICO drives along, which Enter Crossing holds (hold_entry_axis), if
+    # PICO is within this of it (further off, after a Safety turn, the nearest axis is held)
+    axis_within_deg: 20.0
   trace_room: {sample_m: 0.25}
   # A mouth is recorded as the point of its corridor's centre line beside PICO (from the wall
   # pair, as RoomMouth's corridor_of_any_width reads it), and met again up to along_m along its
@@ -98,6 +101,10 @@ states:
       slow_down: 0.5
       axis_guard_deg: 12.0       # farther off the maze axis than this: turn back to it first
       axis_gain: 2.0             # 1/s: ω = −axis_gain · (angle off the axis)
+      # ... the axis of the corridor entered by, not the nearest one: a Safety escape off a
+      # corner turned PICO 50-80° and it reached the centre facing another arm (recorded so:
+      # the real way on was taken for the way back and never explored)
+      hold_entry_axis: true
 
   - name: ExitCrossing
     description: >-
@@ -150,9 +157,10 @@ states:
       exit_beyond_m: 20.0        # the outside seen through a gap this wide: make for it first
       exit_min_deg: 8.0
       exit_gain: 1.5             # 1/s: ω = exit_gain · bearing of the gap's middle
-      exit_lane_m: 0.25          # ... where the lane to it is free this far either side (body
-      exit_look_m: 1.5           # and 5 cm) over this length; else for the nearest bearing up
-      exit_bend_deg: 60.0        # to this far away from the corner that cuts into it
+      exit_lane_m: 0.35          # ... where the lane to it is free this far either side (Safety's
+      exit_look_m: 1.5           # 0.30 m and 5 cm: 0.25 let a lane graze a wall end, Safety
+      exit_bend_deg: 60.0        # again and again) over this length; else for the nearest bearing
+                                 # up to this far away from the corner that cuts into it
     on_enter: [enter_room]
     during:  # the wall followed so far: all round it with no mouth is a pillar or an island
       - name: track_room

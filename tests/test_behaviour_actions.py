@@ -171,3 +171,25 @@ def test_mark_entry_ignores_an_arm_ahead_that_ends_in_a_wall() -> None:
     pico = _corridor_end(dead_arm)
     a.mark_entry(pico)
     assert pico.memory.crossing_depth_m is None
+
+
+LEFT_STRAIGHT = Situation("left_straight", frozenset({"left", "ahead", "back"}), True, (3, 0, 1, 1))
+
+
+@pytest.mark.parametrize(
+    ("far_wall_m", "expected"), [(0.75, "left_corner"), (2.0, "left_straight")]
+)
+def test_check_ahead_takes_a_near_far_wall_for_a_corner(far_wall_m: float, expected: str) -> None:
+    # A corner into an arm wider than the corridor: its far wall reads beyond one corridor width
+    # (the patterns' "free ahead") though it is 0.75 m away — not an arm going on ahead.
+    from pico_fsm.behaviour.crossings import CrossingPatterns
+    from pico_fsm.paths import MACHINES_DIR
+
+    far = far_wall_m
+    walls = [(-3.0, 0.4, -0.5, 0.4), (-3.0, -0.4, far, -0.4), (far, -0.4, far, 3.0)]
+    pico = Pico(situation=LEFT_STRAIGHT, percept=percept_at(walls, 0.0),
+                crossings=CrossingPatterns.load(MACHINES_DIR / "crossings.yaml"))  # fmt: skip
+    a.check_ahead(pico)
+    assert pico.situation.crossing == expected
+    assert ("ahead" in pico.situation.openings) == (expected == "left_straight")
+    assert pico.situation.at_centre

@@ -120,3 +120,36 @@ def test_straight_on_holds_the_axis_once_known() -> None:
     assert ctl.straight_on(pico, 2.0, 0.2, 0.8).angular_z == 0.0
     pico.memory.yaw_drift_rad = 0.0
     assert ctl.straight_on(pico, 2.0, 0.2, 0.8).angular_z == pytest.approx(-2.0 * DEG(5.0))
+
+
+def test_enter_crossing_turns_back_to_the_axis_it_entered_by_not_the_nearest() -> None:
+    # A Safety escape off a corner left PICO 55° left of the corridor it came along: the nearest
+    # axis is now the left arm's, but the crossing must be entered (and recorded) facing ahead.
+    walls = crossing_walls({"left", "right", "ahead"}, 1.2)
+    pico = Pico(percept=percept_at(walls, -0.3, 0.0, DEG(55.0)))
+    pico.memory.corridor_width_m, pico.memory.yaw_drift_rad = 1.2, 0.0
+    pico.memory.entry_axis_rad = 0.0  # mark_entry: along x
+    assert ctl.enter_crossing(pico).angular_z < 0.0  # back right, towards 0°
+    pico.memory.entry_axis_rad = None
+    assert ctl.enter_crossing(pico).angular_z > 0.0  # the nearest axis (90°): on left
+    pico.memory.entry_axis_rad = 0.0
+    assert ctl.enter_crossing(pico, hold_entry_axis=False).angular_z > 0.0
+
+
+def test_mark_entry_stores_the_axis_of_the_corridor_once_the_reference_is_known() -> None:
+    pico = Pico(percept=percept_at(corridor_walls(1.0), 0.0, 0.0, DEG(93.0)))
+    a.mark_entry(pico)
+    assert pico.memory.entry_axis_rad is None  # no heading reference yet
+    pico.memory.yaw_drift_rad = DEG(2.0)
+    a.mark_entry(pico)
+    assert pico.memory.entry_axis_rad == pytest.approx(0.5 * math.pi)
+
+
+def test_mark_entry_stores_no_axis_when_pico_is_far_off_every_axis() -> None:
+    # 132°: after a Safety turn, nearer 90° than 180° but neither is the corridor's for sure
+    pico = Pico(percept=percept_at(corridor_walls(1.0), 0.0, 0.0, DEG(132.0)))
+    pico.memory.yaw_drift_rad = 0.0
+    a.mark_entry(pico)
+    assert pico.memory.entry_axis_rad is None
+    a.mark_entry(pico, axis_within_deg=45.0)
+    assert pico.memory.entry_axis_rad == pytest.approx(0.5 * math.pi)

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from pico_fsm.behaviour.compass import sample_drift, update_drift
+from pico_fsm.behaviour.compass import axis_of, error_to, sample_drift, update_drift
 from pico_fsm.behaviour.controllers import corridor_middle_xy, nearest_in, pair_between_walls
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
@@ -20,6 +20,7 @@ from pico_fsm.behaviour.geometry import (
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.strategies import SIDES, make_strategy
+from pico_fsm.messages import Situation
 
 log = logging.getLogger(__name__)
 
@@ -59,6 +60,34 @@ def remember_width(
     ends = [min(side, key=lambda m: abs(abs(m.angle) - HALF_PI)) for side in sides if side]
     if len(ends) == 2:
         pico.memory.corridor_width_m = sum(abs(m.distance * math.sin(m.angle)) for m in ends)
+
+
+@library.action("check_ahead")
+def check_ahead(pico: Pico, min_free_m: float = 0.95, half_deg: float = 5.0) -> None:
+    """At a crossing centre: an opening ahead must read free at least ``min_free_m`` straight
+    ahead (±``half_deg``), else it is taken for the crossing's type without it (e.g. a
+    left_straight for a left_corner).
+
+    A real arm ahead goes on for at least a cell beyond the crossing's half (in the course's
+    mazes ≥ 0.35 + 0.7 m). A corner into an arm wider than the corridor PICO came by has its
+    far wall beyond one corridor width (the patterns' ``free``) until just before the centre,
+    and its straight type's centre rule can fire there: PICO went on ahead into the wall
+    (Safety), the Mapper's node wrong and the arm to the side never explored."""
+    s = pico.situation
+    if "ahead" not in s.openings or pico.crossings is None:
+        return
+    ahead = nearest_in(pico, -half_deg, half_deg)
+    if ahead is None or ahead[1] >= min_free_m:
+        return
+    want = set(s.openings) - {"ahead"}
+    for pattern in pico.crossings.spec.patterns:
+        if pattern.crossing and pattern.code is not None and set(pattern.openings) == want:
+            log.debug("t=%.3f %s: ahead reads %.2f m, taken for %s", pico.t, s.crossing,
+                      ahead[1], pattern.name)  # fmt: skip
+            pico.situation = Situation(
+                pattern.name, frozenset(pattern.openings), s.at_centre, pattern.code
+            )
+            return
 
 
 @library.action("record_crossing")
@@ -254,6 +283,7 @@ def mark_entry(
     wide_depth_max: float = 2.4,
     wide_span: float = 1.5,
     flat_tolerance_m: float = 0.08,
+    axis_within_deg: float = 20.0,
 ) -> None:
     """Store where and when PICO left the corridor for a crossing (``crossing_unresolved`` and
     the room's entry mouth read it), and the crossing's depth: the wall straight ahead
@@ -267,9 +297,19 @@ def mark_entry(
     far wall too when it runs on flat (within ``flat_tolerance_m``) for ``wide_span`` × the
     corridor width to either side of PICO's axis: side arms much wider than the corridor PICO
     came by (an arm going on ahead ends in a wall only as wide as itself, between its own side
-    walls)."""
+    walls).
+
+    With the heading reference, also the maze axis PICO drives along (``entry_axis_rad``),
+    which Enter Crossing holds — if PICO is within ``axis_within_deg`` of it (turned further,
+    e.g. by Safety, which axis it means is not clear: None, the nearest axis then)."""
     pico.memory.entry_xy = _odometry(pico)[0]
     pico.memory.entry_t = pico.t
+    drift = pico.memory.yaw_drift_rad
+    yaw = _odometry(pico)[1]
+    axis = None if drift is None else axis_of(yaw, drift)
+    if axis is not None and abs(error_to(yaw, drift or 0.0, axis)) > math.radians(axis_within_deg):
+        axis = None
+    pico.memory.entry_axis_rad = axis
     pico.memory.crossing_depth_m = None
     width = pico.memory.corridor_width_m
     ahead = nearest_in(pico, -ahead_half_deg, ahead_half_deg)

@@ -152,13 +152,18 @@ def hold_axis(
     speed_mps: float,
     max_angular_rps: float,
     slow_down: float,
+    axis_rad: float | None = None,
 ) -> Twist | None:
-    """Turn back towards the maze axis when PICO is more than ``guard_deg`` off it (else None).
+    """Turn back towards the maze axis when PICO is more than ``guard_deg`` off it (else None):
+    the nearest axis, or ``axis_rad`` (a drift-corrected yaw, ``compass.axis_of``) if given.
 
     The crossing laws steer by minima that, in a wide crossing or a room, may be a far corner
     seen at a slant: they can lead PICO on a diagonal. The heading reference bounds that.
     """
     err = off_axis_rad(pico)
+    drift = pico.memory.yaw_drift_rad
+    if axis_rad is not None and drift is not None and pico.percept is not None:
+        err = error_to(pico.percept.odometry.yaw, drift, axis_rad)
     if err is None or abs(err) <= math.radians(guard_deg):
         return None
     return drive(-axis_gain * err, speed_mps, max_angular_rps, slow_down)
@@ -232,15 +237,22 @@ def enter_crossing(
     foot_span_deg: float = 10.0,
     axis_guard_deg: float = 12.0,
     axis_gain: float = 2.0,
+    hold_entry_axis: bool = True,
 ) -> Twist:
     """Enter Crossing: drive straight into the middle of the crossing (the seed's three cases).
 
     Wall ahead (a minimum near 0°): keep it at 0°. One side wall only (near ±90°): centre on it
     with the remembered corridor width (a wall foot within ``max_wall_factor`` × width).
     Otherwise: centre between the two front corner minima. More than ``axis_guard_deg`` off the
-    maze axis (heading reference): turn back to it first (``hold_axis``).
+    maze axis (heading reference): turn back to it first (``hold_axis``) — with
+    ``hold_entry_axis`` to the axis of the corridor PICO entered by (``mark_entry``), not the
+    nearest: a Safety escape off a corner can turn PICO past 45°, and a crossing reached facing
+    another arm is recorded in the wrong frame (its real way on taken for the way back).
     """
-    guarded = hold_axis(pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down)
+    axis = pico.memory.entry_axis_rad if hold_entry_axis else None
+    guarded = hold_axis(
+        pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down, axis
+    )
     if guarded is not None:
         return guarded
     minima = _minima(pico, max_distance_m)
@@ -505,7 +517,7 @@ def follow_wall(
     exit_beyond_m: float = 20.0,
     exit_min_deg: float = 8.0,
     exit_gain: float = 1.5,
-    exit_lane_m: float = 0.25,
+    exit_lane_m: float = 0.35,
     exit_look_m: float = 1.5,
     exit_bend_deg: float = 60.0,
 ) -> Twist:

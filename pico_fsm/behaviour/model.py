@@ -41,6 +41,10 @@ class Memory:
     # Where and when Enter Crossing began (the corridor's end: ``mark_entry``), m and s.
     entry_xy: tuple[float, float] | None = None
     entry_t: float | None = None
+    # The maze axis PICO drove along there (drift-corrected yaw, a multiple of π/2; None before
+    # the heading reference): Enter Crossing holds it, so a Safety escape that turned PICO more
+    # than 45° does not make it enter (and record) the crossing facing another arm.
+    entry_axis_rad: float | None = None
     # Room's wall track (``track_room``: a point every sample) and whether it closed on itself.
     room_track: list[tuple[float, float]] | None = None
     circling: bool = False
