@@ -150,3 +150,21 @@ def test_a_crossing_already_popped_reached_again_by_another_mouth_turns_pico_bac
     m2.leave_room((5.0, 3.5), heading_rad=UP)
     m2.arrive([3, 1, 0, 1], (4.1, 5.05), heading_rad=UP)
     assert len(m2.nodes) == 4 and m2.choose() == "right"
+
+
+def test_a_loop_closed_from_a_rooms_mouth_marks_that_mouth_4() -> None:
+    # The mouth at (3, 3) leads round to the T at (0, 2) the room was reached from, entering it
+    # by its unexplored west branch: a loop. Both ends are dead ends — the T's west branch and
+    # the room's mouth, so back in the room Room follows the wall on past it (before, the mouth
+    # stayed "being explored" and PICO closed the same loop again and again).
+    m = corridor_into_a_room()
+    room = m._nodes[-1]
+    m.leave_room((3.0, 3.0), heading_rad=UP)
+    m.arrive([3, 1, 1, 0], (0.05, 2.0), heading_rad=RIGHT)  # the T again, from the west
+    assert len(m.loops) == 1 and m.loops[0].node_index == 1
+    assert room.mouths[1].state == DEAD_END
+    assert m.choose() == "back"
+    m.turned("back")
+    m.enter_room((3.0, 3.0), heading_rad=DOWN)
+    assert m.at_dead_mouth((3.0, 3.1), heading_rad=UP)
+    assert m._nodes[1].cells[2] == DEAD_END  # the T's west branch (absolute: 2 = west)

@@ -492,7 +492,13 @@ class Mapper(RoomMapping):
         top = self._nodes[-1]
         node = self._nodes[closure.node_index]
         entered = (self._heading + 2) % 4  # the branch of the known node PICO came in by
-        top.cells[top.behind()] = DEAD_END  # the passage just driven closes a loop
+        # The passage just driven closes a loop: a dead end at this end — for a room on top, the
+        # mouth it left by (else that mouth stayed "being explored", and leaving the room by it
+        # again closed the same loop again, for ever).
+        if top.room:
+            self.room_branch_dead(top)
+        else:
+            top.cells[top.behind()] = DEAD_END
         if node.cells[entered] == OPEN:
             node.cells[entered] = DEAD_END
         elif node is not top:
