@@ -30,13 +30,13 @@ states:
     drive: 0
     controller: stop
     on_enter:
+      - record_crossing
       # An opening ahead must read free this far (±half_deg) at the centre — a real arm goes on
       # a cell beyond the crossing's half (>= 0.35 + 0.7 m) —, else the crossing is its type
       # without it: a corner into an arm wider than the corridor came by read "free ahead" at
       # its far wall, and PICO went on into it
       - name: check_ahead
         params: {min_free_m: 0.95, half_deg: 5.0}
-      - record_crossing
       - mark_crossing  # where it is, for Exit Crossing's away_from_crossing
       - name: choose_direction
         params:

@@ -157,10 +157,11 @@ states:
       exit_beyond_m: 20.0        # the outside seen through a gap this wide: make for it first
       exit_min_deg: 8.0
       exit_gain: 1.5             # 1/s: ω = exit_gain · bearing of the gap's middle
-      exit_lane_m: 0.35          # ... where the lane to it is free this far either side (Safety's
-      exit_look_m: 1.5           # 0.30 m and 5 cm: 0.25 let a lane graze a wall end, Safety
-      exit_bend_deg: 60.0        # again and again) over this length; else for the nearest bearing
-                                 # up to this far away from the corner that cuts into it
+      exit_lane_m: 0.30          # ... where the lane to it is free this far either side (Safety's
+      exit_look_m: 1.5           # distance: 0.25 let the lane graze a wall end, Safety again and
+      exit_bend_deg: 60.0        # again; 0.35 found no lane through a 1 m gap at a slant, PICO
+                                 # circled) over this length; else for the nearest bearing up to
+                                 # this far away from the corner that cuts into it
     on_enter: [enter_room]
     during:  # the wall followed so far: all round it with no mouth is a pillar or an island
       - name: track_room

@@ -189,7 +189,8 @@ def test_check_ahead_takes_a_near_far_wall_for_a_corner(far_wall_m: float, expec
     walls = [(-3.0, 0.4, -0.5, 0.4), (-3.0, -0.4, far, -0.4), (far, -0.4, far, 3.0)]
     pico = Pico(situation=LEFT_STRAIGHT, percept=percept_at(walls, 0.0),
                 crossings=CrossingPatterns.load(MACHINES_DIR / "crossings.yaml"))  # fmt: skip
+    a.record_crossing(pico)
     a.check_ahead(pico)
-    assert pico.situation.crossing == expected
+    assert pico.situation.crossing == pico.memory.crossing == expected
     assert ("ahead" in pico.situation.openings) == (expected == "left_straight")
     assert pico.situation.at_centre

@@ -66,7 +66,7 @@ def remember_width(
 def check_ahead(pico: Pico, min_free_m: float = 0.95, half_deg: float = 5.0) -> None:
     """At a crossing centre: an opening ahead must read free at least ``min_free_m`` straight
     ahead (±``half_deg``), else it is taken for the crossing's type without it (e.g. a
-    left_straight for a left_corner).
+    left_straight for a left_corner; ``memory.crossing`` too, for the turn-complete rules).
 
     A real arm ahead goes on for at least a cell beyond the crossing's half (in the course's
     mazes ≥ 0.35 + 0.7 m). A corner into an arm wider than the corridor PICO came by has its
@@ -87,6 +87,7 @@ def check_ahead(pico: Pico, min_free_m: float = 0.95, half_deg: float = 5.0) -> 
             pico.situation = Situation(
                 pattern.name, frozenset(pattern.openings), s.at_centre, pattern.code
             )
+            pico.memory.crossing = pattern.name  # (after record_crossing: the turn's rules)
             return
 
 

@@ -517,7 +517,7 @@ def follow_wall(
     exit_beyond_m: float = 20.0,
     exit_min_deg: float = 8.0,
     exit_gain: float = 1.5,
-    exit_lane_m: float = 0.35,
+    exit_lane_m: float = 0.30,
     exit_look_m: float = 1.5,
     exit_bend_deg: float = 60.0,
 ) -> Twist:
