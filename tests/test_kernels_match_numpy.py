@@ -141,3 +141,109 @@ def test_safety_ranges_kernel_equals_numpy_near_wall_ends_and_dust() -> None:
             safety_ranges_numpy(averaged, angles, raw, None, 2.0, 0.03),
         )
     assert replaced > 100  # the cases do exercise the replacement
+
+
+def _open_bearing_numpy(p, beyond_m: float, min_deg: float, ranges) -> float | None:  # type: ignore[no-untyped-def]
+    """``controllers.open_bearing`` as it was in numpy (the reference of its kernel)."""
+    values = np.asarray(ranges, dtype=float)
+    far = np.nan_to_num(values, nan=0.0) > beyond_m
+    if p.valid is not None and len(p.valid) == len(far):
+        far &= np.asarray(p.valid)
+    if not far.any():
+        return None
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], far.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2]
+    k = int(np.argmax(ends - starts))
+    step = abs(float(p.angles[1] - p.angles[0]))
+    if (ends[k] - starts[k]) * step < np.radians(min_deg):
+        return None
+    return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_nearest_and_open_bearing_kernels_equal_numpy_with_inf_nan_and_masks(seed: int) -> None:
+    from types import SimpleNamespace
+
+    from pico_fsm.behaviour import controllers, geometry
+    from pico_fsm.messages import Extrema, Percept
+
+    rng = np.random.default_rng(seed)
+    n = ANGLES.size
+    checked = 0
+    for _ in range(60):
+        r = rng.uniform(0.1, 6.0, n)
+        for bad in (np.inf, np.nan, -np.inf, 0.0, 30.0):  # dropouts, outside, ties at the edge
+            r[rng.integers(0, n, int(rng.integers(0, 200)))] = bad
+        if rng.uniform() < 0.3:
+            r[:] = np.inf  # nothing at all
+        if rng.uniform() < 0.3:
+            r[rng.integers(0, n, 50)] = 1.0  # equal values: the first one wins
+        valid = rng.uniform(size=n) > 0.1 if rng.uniform() < 0.7 else None
+        p = Percept(t=0.0, extrema=Extrema((), ()), ranges=r, angles=ANGLES, valid=valid)
+        pico = SimpleNamespace(percept=p)
+        for lo, hi in ((-135.0, 135.0), (15.0, 135.0), (-20.0, 20.0), (-200.0, -150.0)):
+            beams = geometry.sector(ANGLES, np.radians(lo), np.radians(hi))
+            want = controllers._nearest_in_numpy(p, beams, r)
+            assert controllers.nearest_in(pico, lo, hi) == want  # type: ignore[arg-type]
+            checked += want is not None
+        biggest = float(np.finfo(float).max)
+        for beyond, least in ((20.0, 8.0), (3.0, 0.5), (np.inf, 1.0), (biggest, 0.0)):
+            want_b = _open_bearing_numpy(p, beyond, least, r)
+            assert controllers.open_bearing(pico, beyond, least) == want_b  # type: ignore[arg-type]
+        for view in (125.0, 45.0, 180.0):
+            strided = np.repeat(r, 2)[::2]  # the same values, not contiguous: numpy's path
+            assert not strided.flags.c_contiguous
+            fast = geometry.nearest_obstacle((), r, ANGLES, np.radians(view))
+            assert fast == geometry.nearest_obstacle((), strided, ANGLES, np.radians(view))
+    assert checked > 100
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_lane_kernel_equals_numpy_and_scan_points_are_shared_read_only(seed: int) -> None:
+    from pico_fsm.behaviour import controllers, geometry
+    from pico_fsm.messages import Extrema, Percept
+
+    rng = np.random.default_rng(seed)
+    n = ANGLES.size
+    seen = set()
+    for _ in range(40):
+        r = rng.uniform(0.1, 3.0, n)
+        r[rng.integers(0, n, 100)] = np.inf
+        r[rng.integers(0, n, 30)] = np.nan
+        valid = rng.uniform(size=n) > 0.05
+        p = Percept(t=0.0, extrema=Extrema((), ()), ranges=r, angles=ANGLES, valid=valid)
+        x, y = geometry.scan_points(p)
+        assert geometry.scan_points(p)[0] is x and not x.flags.writeable
+        for bearing in rng.uniform(-2.5, 2.5, 12):
+            for half, length in ((0.25, 1.5), (0.05, 0.5), (1.0, 4.0), (0.05, 0.05)):
+                want = controllers.lane_blocked_numpy(p, bearing, half, length)
+                assert controllers.lane_blocked(p, bearing, half, length) == want
+                seen.add(want)
+    assert seen == {0.0, 1.0, -1.0}
+
+
+def test_interp_and_wall_foot_kernels_equal_numpy_with_inf_and_nan() -> None:
+    from pico_fsm.behaviour import geometry
+    from pico_fsm.messages import Extremum
+    from pico_fsm.perception._kernels import interp_kernel
+
+    rng = np.random.default_rng(11)
+    n = ANGLES.size
+    feet = 0
+    for _ in range(200):
+        r = rng.uniform(0.2, 4.0, n)
+        r[rng.integers(0, n, 60)] = np.inf
+        r[rng.integers(0, n, 20)] = np.nan
+        xs = np.concatenate([rng.uniform(ANGLES[0], ANGLES[-1], 30), ANGLES[[0, 1, 500, -1]]])
+        for x in xs:
+            want = float(np.interp(x, ANGLES, r))
+            got = interp_kernel(float(x), ANGLES, r)
+            assert got == want or (np.isnan(got) and np.isnan(want)), x
+        for i in rng.integers(0, n, 20):
+            m = Extremum(int(i), float(ANGLES[i]), float(r[i]) if np.isfinite(r[i]) else 1.0)
+            for span in (0.0, np.radians(10.0), np.radians(40.0)):
+                strided = np.repeat(r, 2)[::2]  # not contiguous: the numpy path
+                want_foot = geometry.is_wall_foot(m, strided, ANGLES, span)
+                assert geometry.is_wall_foot(m, r, ANGLES, span) == want_foot
+                feet += want_foot
+    assert feet > 0

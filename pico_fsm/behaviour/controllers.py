@@ -425,7 +425,26 @@ def nearest_in(
     if p is None or not len(p.angles):
         return None
     beams = sector(p.angles, math.radians(lo_deg), math.radians(hi_deg))
-    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)[beams]
+    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)
+    n = len(p.angles)
+    if values.ndim != 1 or len(values) != n:  # (not a scan's beams: numpy's own indexing)
+        return _nearest_in_numpy(p, beams, values)
+    from pico_fsm.perception._kernels import nearest_kernel
+
+    # One compiled pass: the first smallest finite valid range of the sector (np.argmin's)
+    use_valid = p.valid is not None and len(p.valid) == n
+    valid = np.asarray(p.valid, dtype=bool) if use_valid else _NO_MASK
+    i = nearest_kernel(np.ascontiguousarray(values), valid, use_valid, beams.start, beams.stop)
+    if i < 0:
+        return None
+    return float(p.angles[i]), float(values[i])
+
+
+_NO_MASK = np.ones(0, dtype=bool)
+
+
+def _nearest_in_numpy(p: Percept, beams: slice, values: np.ndarray) -> tuple[float, float] | None:
+    values = values[beams]
     if not values.size:
         return None
     usable = np.isfinite(values)
@@ -446,19 +465,18 @@ def open_bearing(
     p = pico.percept
     if p is None or len(p.angles) < 2:
         return None
-    values = np.asarray(p.ranges if ranges is None else ranges, dtype=float)
-    far = np.nan_to_num(values, nan=0.0) > beyond_m
-    if p.valid is not None and len(p.valid) == len(far):
-        far &= np.asarray(p.valid)
-    if not far.any():
+    from pico_fsm.perception._kernels import widest_run_kernel
+
+    values = np.ascontiguousarray(p.ranges if ranges is None else ranges, dtype=float)
+    use_valid = p.valid is not None and len(p.valid) == len(values)
+    valid = np.asarray(p.valid, dtype=bool) if use_valid else _NO_MASK
+    start, end = widest_run_kernel(values, valid, use_valid, float(beyond_m))
+    if start < 0:
         return None
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], far.astype(np.int8), [0]))))
-    starts, ends = edges[::2], edges[1::2]  # runs [start, end)
-    k = int(np.argmax(ends - starts))
     step = abs(float(p.angles[1] - p.angles[0]))
-    if (ends[k] - starts[k]) * step < math.radians(min_deg):
+    if (end - start) * step < math.radians(min_deg):
         return None
-    return float(0.5 * (p.angles[starts[k]] + p.angles[ends[k] - 1]))
+    return float(0.5 * (p.angles[start] + p.angles[end - 1]))
 
 
 def lane_blocked(
@@ -467,6 +485,19 @@ def lane_blocked(
     """The points seen in the lane ``half_width_m`` either side of the ray from PICO at
     ``bearing_rad`` (its frame), up to ``length_m`` along it: 0.0 none, else +1.0 when most lie
     left of the ray, -1.0 right."""
+    from pico_fsm.perception._kernels import lane_kernel
+
+    x, y = scan_points(percept)
+    c, s = math.cos(bearing_rad), math.sin(bearing_rad)
+    # one compiled pass: along = x c + y s, across = -x s + y c per point, and the sign of the
+    # sum of sign(across) over the points in the lane
+    return lane_kernel(x, y, c, s, float(half_width_m), float(length_m))
+
+
+def lane_blocked_numpy(
+    percept: Percept, bearing_rad: float, half_width_m: float, length_m: float
+) -> float:
+    """:func:`lane_blocked` in numpy (the reference its kernel is tested against)."""
     x, y = scan_points(percept)
     c, s = math.cos(bearing_rad), math.sin(bearing_rad)
     along, across = x * c + y * s, -x * s + y * c
@@ -539,7 +570,8 @@ def follow_wall(
     first: it steers for the middle of that gap (ω = ``exit_gain`` · bearing) — where the lane
     to it (``exit_lane_m`` either side, the first ``exit_look_m``) is free; where a corner cuts
     into that lane, for the nearest bearing up to ``exit_bend_deg`` away from the corner whose
-    lane is free (past the corner first, then round it to the gap).
+    lane is free (past the corner first, then round it to the gap); with none free (the gap
+    seen round a bend) it follows the wall.
     """
     p = pico.percept
     if p is None:
@@ -563,11 +595,13 @@ def follow_wall(
     front = nearest_in(pico, -front_half_deg, front_half_deg, ranges)
     # The outside seen through a gap (the exit): make for it, whatever wall is followed.
     out = open_bearing(pico, exit_beyond_m, exit_min_deg, ranges)
+    # No free lane towards it (seen round a bend): the wall leads there, not a straight line
+    # into the bend's corner.
+    aim = None
     if out is not None and (front is None or front[1] >= front_stop_m):
         aim = clear_bearing(p, out, exit_lane_m, exit_look_m, exit_bend_deg)
-        return drive(
-            exit_gain * (out if aim is None else aim), speed_mps, max_angular_rps, slow_down
-        )
+    if aim is not None:
+        return drive(exit_gain * aim, speed_mps, max_angular_rps, slow_down)
     limit = front_stop_m if rounding else front_turn_m
     if front is not None and front[1] < limit:
         return Twist(linear_x=0.0, angular_z=-s * turn_rps)

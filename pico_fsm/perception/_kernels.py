@@ -6,6 +6,10 @@ exact minima; no fast-math), so the pipeline's output is bit-identical to the nu
 ``tests/test_perception_kernels.py`` checks it scan by scan. One call per stage instead of a
 dozen numpy calls: the stage's cost is the work, not the calls. Imported on the first
 ``Pipeline.process`` only, so short commands never import numba.
+
+The behaviour's per-tick scans of a percept live here too (the safety ranges, the crossing
+rules, the nearest range of a sector, the widest far run, a wall foot's interpolations, an exit
+lane's points): each against its numpy reference in ``tests/test_kernels_match_numpy.py``.
 """
 
 from __future__ import annotations
@@ -314,3 +318,120 @@ def mean_rows_kernel(held: np.ndarray) -> np.ndarray:
             s += held[i, j]
         out[j] = s / k
     return out
+
+
+@njit(cache=True, nogil=True)
+def nearest_kernel(
+    values: np.ndarray, valid: np.ndarray, use_valid: bool, start: int, stop: int
+) -> int:
+    """The index in ``[start, stop)`` of the smallest finite value (and ``valid`` there, when
+    ``use_valid``), the first of equal ones; -1 if there is none. The same index as
+    ``np.argmin(np.where(usable, values[start:stop], np.inf))`` followed by its finite check
+    (``behaviour.controllers.nearest_in``, ``behaviour.geometry.nearest_obstacle``)."""
+    best = np.inf
+    at = -1
+    for i in range(start, stop):
+        v = values[i]
+        if v < best and math.isfinite(v) and (not use_valid or valid[i]):
+            best = v
+            at = i
+    return at
+
+
+@njit(cache=True, nogil=True)
+def widest_run_kernel(
+    values: np.ndarray, valid: np.ndarray, use_valid: bool, beyond: float
+) -> tuple[int, int]:
+    """(start, end) of the first longest run of beams whose ``np.nan_to_num`` value exceeds
+    ``beyond`` (and ``valid`` when ``use_valid``); (-1, -1) if no beam does
+    (``behaviour.controllers.open_bearing``)."""
+    big = 1.7976931348623157e308  # np.nan_to_num's +inf and -inf
+    best_s = -1
+    best_e = -1
+    run_s = -1
+    n = values.shape[0]
+    for i in range(n + 1):
+        far = False
+        if i < n:
+            v = values[i]
+            if v != v:
+                v = 0.0
+            elif v == np.inf:
+                v = big
+            elif v == -np.inf:
+                v = -big
+            far = v > beyond and (not use_valid or valid[i])
+        if far:
+            if run_s < 0:
+                run_s = i
+        elif run_s >= 0:
+            if best_s < 0 or i - run_s > best_e - best_s:
+                best_s = run_s
+                best_e = i
+            run_s = -1
+    return best_s, best_e
+
+
+@njit(cache=True, nogil=True)
+def lane_kernel(
+    x: np.ndarray, y: np.ndarray, c: float, s: float, half_width: float, length: float
+) -> float:
+    """``behaviour.controllers.lane_blocked`` over the scan points (x, y): 0.0 when no point
+    has 0 < along < length and |across| < half_width (along = x c + y s, across = -x s + y c),
+    else 1.0 when the signs of their ``across`` sum to >= 0, -1.0 otherwise."""
+    found = False
+    total = 0
+    for i in range(x.shape[0]):
+        along = x[i] * c + y[i] * s
+        across = -x[i] * s + y[i] * c
+        if along > 0.0 and along < length and abs(across) < half_width:
+            found = True
+            if across > 0.0:
+                total += 1
+            elif across < 0.0:
+                total -= 1
+    if not found:
+        return 0.0
+    return 1.0 if total >= 0 else -1.0
+
+
+@njit(cache=True, nogil=True)
+def interp_kernel(x: float, xp: np.ndarray, fp: np.ndarray) -> float:
+    """``np.interp(x, xp, fp)`` for one ``x`` in ``[xp[0], xp[-1]]`` (ascending ``xp``), with
+    numpy's formula: the interval by binary search, ``fp[j]`` on a sample, else
+    slope·(x − xp[j]) + fp[j], from the other end when that is NaN."""
+    n = xp.shape[0]
+    lo, hi = 0, n
+    while lo < hi:  # the first index with xp[i] > x
+        mid = (lo + hi) >> 1
+        if xp[mid] <= x:
+            lo = mid + 1
+        else:
+            hi = mid
+    j = lo - 1
+    if j >= n - 1 or xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    res = slope * (x - xp[j]) + fp[j]
+    if math.isnan(res):
+        res = slope * (x - xp[j + 1]) + fp[j + 1]
+        if math.isnan(res) and fp[j] == fp[j + 1]:
+            res = fp[j]
+    return res
+
+
+@njit(cache=True, nogil=True)
+def foot_kernel(
+    angles: np.ndarray, ranges: np.ndarray, angle: float, span: float, limit: float
+) -> bool:
+    """``behaviour.geometry.is_wall_foot`` past its span check: both ``angle ± span`` inside
+    the scan and the ranges interpolated there (``np.interp``) at most ``limit``."""
+    lo = angles[0]
+    hi = angles[angles.shape[0] - 1]
+    for k in range(2):
+        a = angle - span if k == 0 else angle + span
+        if not (lo <= a <= hi):
+            return False
+        if interp_kernel(a, angles, ranges) > limit:
+            return False
+    return True
