@@ -398,11 +398,14 @@ transitions:
       - name: corridor_of_any_width
         params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
     before: [leave_room, measure_width, forget_crossing_depth]
+  # past_m small: a mouth exploring recorded heading the way it then turned from (a room's
+  # corner into a corridor along its wall) has a wall a little way on; Normal and Enter
+  # Crossing find the turn, ToMouth would drive on into Safety.
   - name: MouthPassed
     source: ToMouth
     dest: Normal
     conditions:
-      - {name: past_mouth, params: {past_m: 0.3, max_off_m: 0.5, max_heading_deg: 45.0}}
+      - {name: past_mouth, params: {past_m: 0.1, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
   # Not there in good time (a pillar in the way, odometry drifted, a wall the way ran into and
   # Safety backed off from, again and again): along the wall after all.

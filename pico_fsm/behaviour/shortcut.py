@@ -182,7 +182,7 @@ def at_mouth(
 
 @library.condition("past_mouth")
 def past_mouth(
-    pico: Pico, past_m: float = 0.3, max_off_m: float = 0.5, max_heading_deg: float = 45.0
+    pico: Pico, past_m: float = 0.1, max_off_m: float = 0.5, max_heading_deg: float = 45.0
 ) -> bool:
     """PICO is ``past_m`` or more beyond the replay's mouth (the track driven up to it), within
     ``max_off_m`` of its centre line and ``max_heading_deg`` of its heading: in its corridor
