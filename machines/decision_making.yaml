@@ -218,7 +218,7 @@ transitions:
     source: [DriveSafe_Normal, DriveSafe_EnterCrossing]
     dest: Turning
     conditions: [{name: planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
-    before: [mark_crossing, {name: take_planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
+    before: [mark_crossing, take_planned_turn]  # the turn planned_turn found
 
   # Replaying, the plan can no longer be followed (pico_fsm/behaviour/fallback.py): a crossing
   # without the opening the way leaves by, a dead end or a room the way does not cross (one

@@ -274,9 +274,9 @@ transitions:
     dest: ToMouth
     conditions:
       - name: planned_room
-        params: &room_due
+        params:
           {past_m: 0.2, max_along_m: 1.2, max_off_m: 0.5, max_heading_deg: 45.0, near_m: 0.3}
-    before: [{name: take_planned_room, params: *room_due}, start_shortcut]
+    before: [take_planned_room, start_shortcut]  # the room planned_room found
 
   # Spawned where there is no wall pair (the start room of a course maze): a room from the start.
   - name: StartInRoom

@@ -62,9 +62,10 @@ class Memory:
     # none decides twice) and what happened there (the run summary's signs.obeyed).
     signs_used: set[tuple[str, float, float]] = field(default_factory=set)
     signs_decided: list[dict[str, Any]] = field(default_factory=list)
-    # What ``room_sign`` found and when (simulated s; a RoomSign or None): the same tick's
-    # ``aim_at_sign`` takes it rather than searching again.
-    room_sign_found: tuple[float, Any] | None = None
+    # What a condition found and when (simulated s), by the condition's name: the same tick's
+    # action of its transition takes it (``found_now``) rather than searching again with its
+    # own copy of the parameters (room_sign -> aim_at_sign, planned_turn, planned_room).
+    found: dict[str, tuple[float, Any]] = field(default_factory=dict)
     # A sign that decided in a room (``aim_at_sign``): the point to drive to, odometry m, and
     # the way to go from there (odometry yaw, rad); where and when PICO last looked round.
     sign_goal_xy: tuple[float, float] | None = None
@@ -81,6 +82,17 @@ class Memory:
         """The width the crossing patterns are scaled by: the crossing's depth in a crossing,
         else the remembered corridor width."""
         return self.crossing_depth_m or self.corridor_width_m
+
+
+def remember_found(pico: Pico, condition: str, value: Any) -> None:
+    """Keep what ``condition`` found this tick for its transition's action."""
+    pico.memory.found[condition] = (pico.t, value)
+
+
+def found_now(pico: Pico, condition: str) -> Any:
+    """What ``condition`` found on this tick (None: nothing, or on an earlier tick)."""
+    seen = pico.memory.found.get(condition)
+    return seen[1] if seen is not None and seen[0] == pico.t else None
 
 
 @dataclass(repr=False)

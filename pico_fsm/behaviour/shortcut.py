@@ -28,7 +28,7 @@ import numpy as np
 
 from pico_fsm.behaviour.geometry import readable_ranges, scan_points, wrap_angle
 from pico_fsm.behaviour.loops import XY
-from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayPlan
 from pico_fsm.messages import STOP, Percept, Twist
@@ -221,15 +221,17 @@ def planned_turn(pico: Pico, reach_m: float = 0.25, ahead_m: float = 0.02) -> bo
     drove through uncounted, or a corner two views met at) — at most ``ahead_m`` short of it,
     at most ``reach_m`` past or aside: turn there by odometry, whether or not a crossing centre
     is found."""
-    return _turn_due(pico, reach_m, ahead_m) is not None
+    due = _turn_due(pico, reach_m, ahead_m)
+    remember_found(pico, "planned_turn", due)
+    return due is not None
 
 
 @library.action("take_planned_turn")
-def take_planned_turn(pico: Pico, reach_m: float = 0.25, ahead_m: float = 0.02) -> None:
-    """The turn of ``planned_turn``: the direction to turn (Turning reads it), the plan's step
-    done. The crossing's type is ``planned_turn`` (the summary's crossings list it so), which
-    has no turn rules: the turn ends by odometry and the maze axis."""
-    due = _turn_due(pico, reach_m, ahead_m)
+def take_planned_turn(pico: Pico) -> None:
+    """The turn ``planned_turn`` found this tick: the direction to turn (Turning reads it), the
+    plan's step done. The crossing's type is ``planned_turn`` (the summary's crossings list it
+    so), which has no turn rules: the turn ends by odometry and the maze axis."""
+    due = found_now(pico, "planned_turn")
     if due is None:
         return
     plan, step, direction = due
@@ -267,21 +269,16 @@ def planned_room(
     mouth exploring came into it by (within ``max_off_m`` of its line and ``max_heading_deg`` of
     its heading), or within ``near_m`` of that mouth heading any way (a bend there), whether or
     not it sees a room there this time."""
-    return _room_due(pico, past_m, max_along_m, max_off_m, max_heading_deg, near_m) is not None
+    due = _room_due(pico, past_m, max_along_m, max_off_m, max_heading_deg, near_m)
+    remember_found(pico, "planned_room", due)
+    return due is not None
 
 
 @library.action("take_planned_room")
-def take_planned_room(
-    pico: Pico,
-    past_m: float = 0.2,
-    max_along_m: float = 1.2,
-    max_off_m: float = 0.5,
-    max_heading_deg: float = 45.0,
-    near_m: float = 0.3,
-) -> None:
-    """The room of ``planned_room`` (the same parameters): the plan crosses it to its mouth
-    (``ToMouth`` reads the target)."""
-    due = _room_due(pico, past_m, max_along_m, max_off_m, max_heading_deg, near_m)
+def take_planned_room(pico: Pico) -> None:
+    """The room ``planned_room`` found this tick: the plan crosses it to its mouth (``ToMouth``
+    reads the target)."""
+    due = found_now(pico, "planned_room")
     if due is not None:
         plan, room = due
         plan.cross_room(room)

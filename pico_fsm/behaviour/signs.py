@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from pico_fsm.behaviour.geometry import wrap_angle
-from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.messages import STOP, ConfirmedSign, Percept, Twist
 
@@ -287,7 +287,7 @@ def room_sign(
             axis_tolerance_deg,
             default_width_m,
         )
-    pico.memory.room_sign_found = (pico.t, found)
+    remember_found(pico, "room_sign", found)
     return found is not None
 
 
@@ -296,8 +296,7 @@ def aim_at_sign(pico: Pico) -> None:
     """Take the sign ``room_sign`` found this tick: remember its goal and way (``to_sign_goal``,
     ``turn_to_sign_way`` steer by them); it decides nowhere else (the summary's
     ``signs.decided``, obeyed: PICO goes the way it points)."""
-    seen = pico.memory.room_sign_found
-    found = seen[1] if seen is not None and seen[0] == pico.t else None
+    found = found_now(pico, "room_sign")
     if found is None or pico.percept is None:
         pico.memory.sign_goal_xy = pico.memory.sign_way_rad = None
         return
