@@ -230,17 +230,17 @@ transitions:
     source: AtCrossing
     dest: AtCrossing
     conditions: [{name: replay_lost, params: &lost {seconds_per_m: 12.0, margin_s: 60.0}}]
-    before: [{name: explore_instead, params: *lost}]
+    before: [explore_instead]  # the reason replay_lost found
   - name: LostAtDeadEnd
     source: TurnBack
     dest: TurnBack
     conditions: [{name: replay_lost, params: *lost}]
-    before: [{name: explore_instead, params: *lost}]
+    before: [explore_instead]  # the reason replay_lost found
   - name: LostInRoom
     source: DriveSafe_Room
     dest: DriveSafe_Room
     conditions: [{name: replay_lost, params: *lost}]
-    before: [forget_room_track, {name: explore_instead, params: *lost}]
+    before: [forget_room_track, explore_instead]
 
   - name: GoAhead
     source: AtCrossing

@@ -112,9 +112,13 @@ def test_the_plan_is_lost_off_its_way_and_overdue_on_it() -> None:
 def test_explore_instead_puts_an_exploring_mapper_in_the_plan_s_place() -> None:
     plan = _plan_with_way()
     pico = _pico(plan, 5.0)
+    assert not replay_lost(pico)
     explore_instead(pico)
     assert pico.mapper is plan  # not lost: nothing changes
     plan.dead_end((0.0, 1.0))
+    explore_instead(pico)
+    assert pico.mapper is plan  # lost, but replay_lost has not said so this tick
+    assert replay_lost(pico)  # as the machine does: the condition finds, the action takes
     explore_instead(pico)
     assert isinstance(pico.mapper, Mapper) and "dead end" in pico.memory.replay_lost
     assert pico.mapper.positions() == [(0.0, 1.0)]  # its start: where PICO is

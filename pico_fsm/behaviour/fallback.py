@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 
 from pico_fsm.behaviour.mapper import Mapper
-from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayPlan
 
@@ -42,15 +42,17 @@ def replay_lost(pico: Pico, seconds_per_m: float = 12.0, margin_s: float = 60.0)
     """Replaying, the plan can no longer be followed: it says so (a crossing without the way's
     opening, a dead end or a room off the way), or the run has taken longer than ``margin_s``
     plus ``seconds_per_m`` per metre of the way (a replay drives about 4 s a metre)."""
-    return bool(lost_reason(pico, seconds_per_m, margin_s))
+    why = lost_reason(pico, seconds_per_m, margin_s)
+    remember_found(pico, "replay_lost", why)
+    return bool(why)
 
 
 @library.action("explore_instead")
-def explore_instead(pico: Pico, seconds_per_m: float = 12.0, margin_s: float = 60.0) -> None:
-    """The replay is lost (``replay_lost``, the same parameters): a fresh exploring Mapper takes
+def explore_instead(pico: Pico) -> None:
+    """The replay is lost (what ``replay_lost`` found this tick): a fresh exploring Mapper takes
     its place, its start where PICO is now, heading as it heads (the strategy is
     ``choose_direction``'s at the next crossing)."""
-    why = lost_reason(pico, seconds_per_m, margin_s)
+    why = found_now(pico, "replay_lost")
     if not why:
         return
     mapper = Mapper(rng=pico.memory.rng)
