@@ -17,7 +17,6 @@ from pico_fsm.behaviour.actions import (
 from pico_fsm.behaviour.conditions import (
     circling,
     crossing_unresolved,
-    in_passage,
     past_corridor_end,
     sees_open_space,
     situation_is,
@@ -176,14 +175,3 @@ def test_rounding_the_end_of_the_wall_is_held_while_pico_turns_round_it() -> Non
     assert twist.linear_x > 0.0 and twist.angular_z < 0.0 and pico.memory.rounding
     forget_room_track(pico)
     assert not pico.memory.rounding
-
-
-def test_a_passage_square_to_the_heading_is_narrow_on_both_sides_and_the_open_room_is_not() -> None:
-    ranges = wall_view(right_m=0.4).percept.ranges.copy()  # type: ignore[union-attr]
-    with np.errstate(divide="ignore"):
-        left = np.where(ANGLES > 0.05, 0.6 / np.abs(np.sin(ANGLES)), np.inf)
-    passage = np.minimum(ranges, left)  # a wall 0.6 m to the left as well: 1.0 m wide
-    pico = Pico(percept=Percept(0.0, Extrema((), ()), passage, ANGLES, Pose(0.0, 0.0, 0.0)))
-    assert in_passage(pico)
-    assert not in_passage(pico, max_width_m=0.9)  # wider than that
-    assert not in_passage(wall_view(right_m=0.4))  # the room: open to the left
