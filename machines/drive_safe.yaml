@@ -514,17 +514,6 @@ transitions:
       - {name: followed_at_least, params: {distance_m: 0.5, sample_m: 0.25}}
     unless: [at_dead_mouth]  # the corridor just driven back out of: on along the wall
     before: [leave_room, measure_width, forget_crossing_depth]
-  # A mouth that opens straight onto a crossing or a corner shows no wall pair, and Room would
-  # follow its wall on through the corridors beyond without the Mapper knowing it left the room:
-  # narrow on both sides, square to the heading, is a passage out of the room too.
-  - name: RoomPassage
-    source: Room
-    dest: Normal
-    conditions:
-      - {name: in_passage, params: {half_deg: 10.0, max_width_m: 1.8}}
-      - {name: followed_at_least, params: {distance_m: 0.5, sample_m: 0.25}}
-    unless: [at_dead_mouth]
-    before: [leave_room, forget_crossing_depth]
 
   # Safety returns to the state it interrupted, once every minimum is beyond the release distance
   # (in a corridor narrower than 2 × 0.35 m: beyond middle_share of its half width, >= 0.31 m):

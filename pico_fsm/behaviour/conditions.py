@@ -396,14 +396,3 @@ def followed_at_least(pico: Pico, distance_m: float = 0.5, sample_m: float = 0.2
     ``sample_m``): a corridor pair seen before that is the one Room was just entered from."""
     track = pico.memory.room_track or ()
     return (len(track) - 1) * sample_m >= distance_m
-
-
-@library.condition("in_passage")
-def in_passage(pico: Pico, half_deg: float = 10.0, max_width_m: float = 1.8) -> bool:
-    """Walls on both sides, square to PICO's heading (the nearest averaged range within
-    ±``half_deg`` of left and of right), less than ``max_width_m`` apart together: Room's wall
-    following is in a passage, not the open room — a mouth that opens straight onto a crossing
-    or a corner has no wall pair (``corridor_of_any_width``) for RoomMouth to see."""
-    left = nearest_in(pico, 90.0 - half_deg, 90.0 + half_deg)
-    right = nearest_in(pico, -90.0 - half_deg, -90.0 + half_deg)
-    return left is not None and right is not None and left[1] + right[1] < max_width_m
