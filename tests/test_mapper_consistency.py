@@ -52,3 +52,20 @@ def test_a_new_crossing_near_a_known_one_with_other_openings_is_not_a_loop() -> 
     m2.turned("left")  # south
     m2.arrive([3, 1, 1, 0], (0.2, -0.3))  # near A, but arriving from the north of A (a wall)
     assert not m2.loops
+
+
+def test_a_crossing_of_the_path_met_returning_means_the_node_returned_to_was_passed() -> None:
+    m = Mapper("right_first", loop_tolerance_m=0.5, return_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 1, 1, 0], (0.0, 0.0))  # A, arriving north
+    m.turned("ahead")  # north
+    m.arrive([3, 0, 1, 1], (0.0, 3.0))  # B: a T, its left (west) open too
+    m.turned("ahead")  # north again
+    m.dead_end((0.0, 5.0))  # drive back south to B ...
+    m.arrive([3, 0, 1, 1], (0.05, 0.1))  # ... but B went unnoticed: at A, arriving south
+    assert m.choose() == "back" and len(m.nodes) == 3  # not a new node: back north to B
+    m.turned("back")
+    assert m.returning
+    m.arrive([3, 0, 1, 1], (0.0, 2.9))  # B, arriving north now
+    assert m.nodes[-1] == [3, 0, 4, 1]  # north a dead end, its west still unexplored
+    assert m.choose() == "left"

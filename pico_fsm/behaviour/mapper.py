@@ -229,6 +229,8 @@ class Mapper(RoomMapping):
         if heading_rad is not None:
             self._heading = heading_index(heading_rad)
         if self._returning and self._nodes:
+            if self._passed_on_the_way_back(arrival, xy):
+                return
             if self._missed_on_the_way_out(arrival, xy):
                 self._push(arrival, xy, back=DEAD_END, ahead=CAME_FROM)
                 self._returning = False
@@ -433,6 +435,34 @@ class Mapper(RoomMapping):
             cells[absolute(self._heading, SLOT["ahead"])] = ahead
         self._nodes.append(_Node(cells, self._heading, xy))
         self._awaiting = True
+
+    def _passed_on_the_way_back(self, arrival: tuple[int, int, int, int], xy: XY) -> bool:
+        # Returning to the node on top, PICO arrives at a crossing deeper on the path: the way
+        # back to it leads through the node on top, so PICO drove past that one unnoticed (Safety
+        # in its entry, a corridor of another width driven on through). Turn back to it, still
+        # returning — else the crossing was taken for one missed on the way out, and everything
+        # beyond it explored again while the node on top kept its unexplored openings.
+        top = self._nodes[-1]
+        if top.room or top.position is None:
+            return False
+        if math.dist(xy, top.position) <= self.return_tolerance_m:
+            return False
+        below = len(self._nodes) - 1
+        known = [
+            None
+            if i >= below or n.room or n.start or not self._could_close(i, arrival)
+            else n.position
+            for i, n in enumerate(self._nodes)
+        ]
+        closure = find_revisit(xy, known, self.loop_tolerance_m)
+        if closure is None:
+            return False
+        self._loop_uturn, self._uturn_node = True, self._nodes[closure.node_index]
+        log.debug(
+            "mapper: at node %d returning to the one on top, passed unnoticed: turn back",
+            closure.node_index,
+        )
+        return True
 
     def _missed_on_the_way_out(self, arrival: tuple[int, int, int, int], xy: XY) -> bool:
         # Returning from a dead end, PICO meets a crossing far from the node it returns to: one
