@@ -101,6 +101,12 @@ class ReplayExpect:
 
     states: tuple[str, ...] = ()
     max_ratio: float | None = field(default=None, metadata={"min": 1.0})
+    # The maze changed since exploring (a way walled off, a pillar put up): the replay runs in
+    # this drawing instead, of the same rows, columns and start as ``maze.grid`` (its widths,
+    # scales, wall thickness and signs too). The plan no longer fits everywhere: the replay
+    # must find that out and get out all the same (decision_making.yaml's Lost* transitions).
+    grid: str | None = None
+    exit_cell: tuple[int, int] | None = None  # the replay's exit when it differs from exploring's
 
 
 @dataclass(frozen=True)
@@ -132,6 +138,7 @@ class Scenario:
     library: tuple[str, ...] = ()
     file: str = field(default="", metadata={"internal": True})
     grid_at: tuple[int, int] = field(default=(1, 1), metadata={"internal": True})
+    replay_grid_at: tuple[int, int] = field(default=(1, 1), metadata={"internal": True})
     # Where the overrides the scenario makes are written: its choice, then each set: entry.
     choice_at: tuple[int, int] = field(default=(0, 0), metadata={"internal": True})
     set_at: tuple[tuple[int, int], ...] = field(default=(), metadata={"internal": True})
@@ -192,6 +199,9 @@ def load_scenario(path: str | Path) -> Scenario:
         scenario,
         file=str(path),
         grid_at=grid_location(doc, ("maze", "grid")),
+        replay_grid_at=grid_location(doc, ("expect", "replay", "grid"))
+        if scenario.expect.replay is not None and scenario.expect.replay.grid is not None
+        else (1, 1),
         choice_at=doc.where(("choice",)).line_col,
         set_at=tuple(doc.where(("set", i)).line_col for i in range(len(scenario.set))),
     )
@@ -222,6 +232,7 @@ def load_scenario(path: str | Path) -> Scenario:
     for width in scenario.widths_m:
         maze = maze_for(scenario, width, doc.sub(("maze",)))  # grid and sign errors point here
         _check_spawn(doc, scenario, maze, width)
+    _check_replay_grid(doc, scenario)
     _check_states(doc, scenario)
     return scenario
 
@@ -258,6 +269,41 @@ def _check_spawn(doc: Doc, scenario: Scenario, maze: Maze, width_m: float) -> No
             f"at {width_m:g} m PICO would start at ({pose.x:.2f}, {pose.y:.2f}): "
             "in or against a wall, or outside the maze",
         )
+
+
+def _check_replay_grid(doc: Doc, scenario: Scenario) -> None:
+    """``expect.replay.grid`` is the scenario's maze changed: the same rows, columns and start."""
+    changed = replay_scenario(scenario)
+    if changed is scenario:
+        return
+    key = ("expect", "replay", "grid")
+    source = scenario.file or scenario.name
+    first = parse_grid(scenario.maze.grid, source, *scenario.grid_at)
+    second = parse_grid(changed.maze.grid, source, *changed.grid_at)
+    if (second.rows, second.cols) != (first.rows, first.cols):
+        raise doc.error(
+            key,
+            f"the replay's grid is {second.rows} × {second.cols} cells, the maze's "
+            f"{first.rows} × {first.cols}: draw the same maze with the change",
+        )
+    if second.start != first.start:
+        raise doc.error(key, "the replay's grid must have the maze's start marker, in its cell")
+    for width in scenario.widths_m:
+        maze = maze_for(changed, width, doc.sub(("maze",)))
+        _check_spawn(doc, changed, maze, width)
+
+
+def replay_scenario(scenario: Scenario) -> Scenario:
+    """The scenario as its replay sees it: in ``expect.replay.grid``'s maze when it has one."""
+    replay = scenario.expect.replay
+    if replay is None or replay.grid is None:
+        return scenario
+    return replace(
+        scenario,
+        maze=replace(scenario.maze, grid=replay.grid),
+        grid_at=scenario.replay_grid_at,
+        expect=replace(scenario.expect, exit_cell=replay.exit_cell or scenario.expect.exit_cell),
+    )
 
 
 def _check_scales(doc: Doc, scenario: Scenario) -> None:
@@ -467,13 +513,15 @@ def run_case(
 
     sc = case.scenario
     maze = maze_for(sc, case.width_m)  # its spawn is the marker: the centre line to judge by
-    width = start_width(sc, case.width_m, maze.spawn)
-    started = replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
 
-    def session(**replay: Any) -> Session:
+    def started(sc: Scenario, maze: Maze) -> Maze:
+        width = start_width(sc, case.width_m, maze.spawn)
+        return replace(maze, spawn=spawn_pose(maze, sc.spawn, width))
+
+    def session(maze: Maze, **replay: Any) -> Session:
         try:
             return Session.build(
-                started,
+                maze,
                 seed=case.seed,
                 overrides=[*overrides_for(case), *extra],
                 machine=machine or machine_of(sc),
@@ -483,20 +531,24 @@ def run_case(
         except InputError as exc:
             raise _blamed_on_scenario(sc, exc) from None
 
-    episode = run_episode(session())
+    episode = run_episode(session(started(sc, maze)))
     failures = judge(case, maze, episode)
     fired = dict(episode.transitions_fired)
     replay_states = None
     if sc.expect.replay is not None and episode.solved:
         summary = episode.summary()
+        changed = replay_scenario(sc)
+        replay_case = replace(case, scenario=changed)
+        maze = maze_for(changed, case.width_m) if changed is not sc else maze
         replayed = run_episode(
             session(
+                started(changed, maze),
                 replay=summary["final_map"],
                 replay_poses=summary.get("final_map_poses"),
                 replay_graph=summary.get("mapped_graph"),
             )
         )
-        failures += [f"replay: {f}" for f in judge_replay(case, maze, replayed)]
+        failures += [f"replay: {f}" for f in judge_replay(replay_case, maze, replayed)]
         for k, v in replayed.transitions_fired.items():
             fired[k] = fired.get(k, 0) + v
         replay_states = replayed.states_visited

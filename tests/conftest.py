@@ -37,7 +37,13 @@ from pico_fsm import scenarios
 from pico_fsm.paths import MAZES_DIR, ROOT
 
 # Scenario files whose cases more than one test runs (the README's example, the JSON command).
-SHARED_SCENARIOS = ("t_crossing_left", "dead_end")
+SHARED_SCENARIOS = (
+    "t_crossing_left",
+    "dead_end",
+    "replay_crossing_walled_off",
+    "replay_dead_end_on_the_way",
+    "replay_room_pillar_put_up",
+)
 _RUNS: dict[tuple[Any, ...], tuple[Any, Any]] = {}
 _run_case = scenarios.run_case  # the real one
 _WARMUP = pytest.StashKey[tuple[subprocess.Popen, str]]()  # the background run, its --out

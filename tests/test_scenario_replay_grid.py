@@ -1,0 +1,112 @@
+"""``expect.replay.grid``: a scenario's replay runs in the maze changed since exploring
+(pico_fsm/scenarios.py), where its plan no longer fits — the Lost* transitions of
+decision_making.yaml and Drive Safe's ShortcutFailed fire in the scenario suite."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from conftest import scenario_group
+
+from pico_fsm import scenarios
+from pico_fsm.cli import main
+from pico_fsm.errors import InputError
+from pico_fsm.paths import SCENARIOS_DIR
+from pico_fsm.scenarios import Case, load_scenario, maze_for, replay_scenario
+
+GRID = """\
+    o---o   o---o
+    |           |
+    o   o---o   o
+    |   |   |   |
+    o   o---o   o
+    |           |
+    o---o   o---o
+        | ^ |
+        o---o
+"""
+
+
+def _file(tmp_path: Path, replay_grid: str, extra: str = "") -> Path:
+    p = tmp_path / "changed.yaml"
+    p.write_text(
+        "name: changed\n"
+        "maze:\n"
+        "  grid: |\n" + "".join(f"  {line}\n" for line in GRID.splitlines()) + "expect:\n"
+        "  exit_cell: [0, 1]\n"
+        "  replay:\n"
+        f"{extra}"
+        "    grid: |\n" + "".join(f"    {line}\n" for line in replay_grid.splitlines()),
+        "utf-8",
+    )
+    return p
+
+
+def _replay_line(p: Path) -> int:
+    return p.read_text().splitlines().index("    grid: |") + 1
+
+
+def test_the_replay_runs_in_the_changed_drawing_and_exploring_in_the_first(
+    tmp_path: Path,
+) -> None:
+    walled = GRID.replace("    |           |\n    o---o", "    |       |   |\n    o---o")
+    sc = load_scenario(_file(tmp_path, walled, "    exit_cell: [0, 1]\n"))
+    first, changed = maze_for(sc, 1.0), maze_for(replay_scenario(sc), 1.0)
+    # The T's right arm: open when exploring, walled off for the replay.
+    x, y = 2.2, 1.65  # on the grid line between the T's middle and right cells
+    assert not first.in_wall(x, y) and changed.in_wall(x, y)
+    assert (changed.spawn.x, changed.spawn.y) == (first.spawn.x, first.spawn.y)
+    plain = load_scenario(SCENARIOS_DIR / "room_two_openings_one_dead_end.yaml")
+    assert replay_scenario(plain) is plain
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda g: g.replace("        | ^ |\n        o---o\n", ""),
+            "is 3 × 3 cells, the maze's 4 × 3",
+        ),
+        (
+            lambda g: g.replace("| ^ |", "|   |").replace("|   |   |   |", "| ^ |   |   |"),
+            "must have the maze's start marker",
+        ),
+    ],
+)
+def test_a_replay_grid_that_is_not_the_same_maze_is_blamed_at_its_key(
+    tmp_path: Path, change, message: str
+) -> None:
+    p = _file(tmp_path, change(GRID))
+    with pytest.raises(InputError, match=message) as info:
+        load_scenario(p)
+    assert (info.value.location.file, info.value.location.line) == (str(p), _replay_line(p))
+
+
+def test_a_bad_character_in_the_replay_grid_points_into_it(tmp_path: Path, capsys) -> None:
+    p = _file(tmp_path, GRID.replace("|   |   |   |", "|   | x |   |"))
+    assert main(["check", str(p)]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    line = _replay_line(p) + 4  # the grid's fourth line, the x in its eighth column + indent
+    assert first.startswith(f"{p}:{line}:15: unexpected 'x' in a cell")
+
+
+@pytest.mark.parametrize(
+    ("stem", "fired"),
+    [
+        ("replay_crossing_walled_off", "decision_making.yaml:229 AtCrossing→AtCrossing"),
+        ("replay_dead_end_on_the_way", "decision_making.yaml:234 TurnBack→TurnBack"),
+        ("replay_room_pillar_put_up", "drive_safe.yaml:412 ToMouth→Room"),
+        ("replay_room_pillar_put_up", "decision_making.yaml:239 DriveSafe_Room→DriveSafe_Room"),
+    ],
+)
+def test_the_changed_maze_scenarios_fire_the_fallbacks(
+    stem: str, fired: str, request: pytest.FixtureRequest
+) -> None:
+    request.applymarker(scenario_group(stem))
+    request.getfixturevalue("shared_scenario_runs")
+    sc = load_scenario(SCENARIOS_DIR / f"{stem}.yaml")
+    result, _ = scenarios.run_case(Case(sc, sc.widths_m[0], sc.seeds[0]))
+    assert result.passed, result.failures
+    key = next(k for k in result.transitions_fired if k.endswith(fired.split(" ", 1)[1]))
+    assert key == fired and result.transitions_fired[key] >= 1
