@@ -69,3 +69,17 @@ def test_a_crossing_of_the_path_met_returning_means_the_node_returned_to_was_pas
     m.arrive([3, 0, 1, 1], (0.0, 2.9))  # B, arriving north now
     assert m.nodes[-1] == [3, 0, 4, 1]  # north a dead end, its west still unexplored
     assert m.choose() == "left"
+
+
+def test_a_crossing_of_the_path_next_to_the_node_returned_to_is_not_taken_for_passing_it() -> None:
+    # Crossings a small cell apart: within twice the return tolerance odometry cannot tell the
+    # node on top from the deeper one, so it is taken for one missed on the way out, as before.
+    m = Mapper("right_first", loop_tolerance_m=0.5, return_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 1, 1, 0], (0.0, 0.0))  # A, arriving north
+    m.turned("ahead")
+    m.arrive([3, 0, 1, 1], (0.0, 0.8))  # B, 0.8 m on
+    m.turned("ahead")
+    m.dead_end((0.0, 3.0))
+    m.arrive([3, 0, 1, 1], (0.05, 0.1))  # at A (or B, drifted), arriving south
+    assert m.choose() != "back" and len(m.nodes) == 4  # a node pushed, not a turn back

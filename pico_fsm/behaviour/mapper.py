@@ -457,6 +457,11 @@ class Mapper(RoomMapping):
         closure = find_revisit(xy, known, self.loop_tolerance_m)
         if closure is None:
             return False
+        deeper = self._nodes[closure.node_index].position
+        if deeper is not None and math.dist(deeper, top.position) < 2 * self.return_tolerance_m:
+            # So near the node on top that odometry cannot tell them apart (crossings a small
+            # cell apart): taken for one missed on the way out, as before.
+            return False
         self._loop_uturn, self._uturn_node = True, self._nodes[closure.node_index]
         log.debug(
             "mapper: at node %d returning to the one on top, passed unnoticed: turn back",
