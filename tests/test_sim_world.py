@@ -228,3 +228,41 @@ def test_direct_substeps_equal_pymunks_public_api_bit_for_bit() -> None:
             trace.append((w.pose, w.odometry, w.min_clearance_m, w.distance_m))
         runs.append((trace, w.collisions))
     assert runs[0][1] and runs[0] == runs[1]
+
+
+def test_contact_free_substeps_equal_full_pymunk_steps_bit_for_bit(monkeypatch) -> None:
+    """Far from every wall a tick's substeps skip contact detection (``World._contact_free``):
+    driving about the box, into its walls and along them, gives the same poses, odometry,
+    clearance, distance and contacts as with every substep a full ``cpSpaceStep``."""
+    runs, free_ticks = [], []
+    real = World._contact_free
+    for skipping in (True, False):
+        count = [0]
+
+        def contact_free(self, *args, on=skipping, count=count):  # type: ignore[no-untyped-def]
+            free = on and real(self, *args)
+            count[0] += free
+            return free
+
+        monkeypatch.setattr(World, "_contact_free", contact_free)
+        w = world(BOX, seed=3, pose=Pose(1.0, 1.0, 0.3))
+        trace = []
+        for i in range(round(12.0 / TICK)):
+            w.step(Twist(0.5, 0.9 if (i // 50) % 2 else -0.4), TICK)
+            trace.append((w.pose, w.odometry, w.min_clearance_m, w.distance_m, w.in_contact))
+        runs.append((trace, w.collisions))
+        free_ticks.append(count[0])
+    assert runs[0][1], "the drive touches a wall"
+    assert 0 < free_ticks[0] < len(runs[0][0]) and free_ticks[1] == 0
+    assert runs[0] == runs[1]
+
+
+def test_no_tick_near_a_wall_is_contact_free() -> None:
+    w = world(BOX, pose=Pose(1.0, 1.0, 0.0))
+    assert w._direct is not None
+    assert w._contact_free(w._direct, 5, 0.5, 0.0)  # 0.8 m from every wall
+    near = world(BOX, pose=Pose(0.24, 1.0, 0.0))  # 4 cm from the west wall
+    assert not near._contact_free(near._direct, 5, 0.0, 0.0)
+    w2 = world(BOX, pose=Pose(3.74, 1.0, 0.0))  # 6 cm from the east wall: 1.25 cm a tick at 0.5 m/s
+    assert not w2._contact_free(w2._direct, 5, 0.5, 0.0)
+    assert w2._contact_free(w2._direct, 5, 0.0, 0.0)

@@ -107,6 +107,13 @@ def _finish_step(space: pymunk.Space) -> None:
     space._post_step_callbacks.clear()
 
 
+# Clearance kept to every wall, beyond the farthest PICO can move in a tick, for that tick's
+# substeps to skip contact detection (World._contact_free). Not a tuning value: with any margin
+# the runs are the same (chipmunk's contacts begin at touching); the margin keeps every tick
+# within a few substeps of a contact, where chipmunk still holds an arbiter, on the full step.
+FREE_MARGIN_M = 0.05
+
+
 class World:
     """PICO in a maze. Only simulated time; every random draw comes from ``rng``."""
 
@@ -237,7 +244,10 @@ class World:
         tx, ty, tw = target.linear_x, target.linear_y, target.angular_z
         direct = self._direct
         if direct is not None and direct.ready():
-            self._step_direct(direct, err, tx, ty, tw, dv, dw)
+            if self._contact_free(direct, n, tx, ty):
+                self._step_free(direct, err, tx, ty, tw, dv, dw)
+            else:
+                self._step_direct(direct, err, tx, ty, tw, dv, dw)
             return
         body, space = self.body, self.space
         cos, sin, hypot = math.cos, math.sin, math.hypot
@@ -272,6 +282,21 @@ class World:
             ]
             self._update_clearance(x1, y1)
             x0, y0, heading = x1, y1, angle
+
+    def _contact_free(self, direct: _Direct, n: int, tx: float, ty: float) -> bool:
+        """Whether no wall can be touched in the next ``n`` substeps: not touching now, and no
+        wall within the farthest PICO can move in them (at the larger of its speed now and
+        the command's, the ramp lying between) plus :data:`FREE_MARGIN_M`. Then contacts
+        need not be looked for (see :meth:`_step_direct`)."""
+        if self._touching:
+            return False
+        speed = math.hypot(max(abs(self._vx), abs(tx)), max(abs(self._vy), abs(ty)))
+        p = direct.lib.cpBodyGetPosition(direct.body)
+        reach = self.config.robot.radius_m + FREE_MARGIN_M + n * self._h * speed
+        found = direct.lib.cpSpacePointQueryNearest(
+            direct.space, (p.x, p.y), reach, direct.walls_only, direct.info
+        )
+        return found == direct.ffi.NULL
 
     def _step_direct(
         self,
@@ -347,6 +372,76 @@ class World:
             owner._locked = False
             self._odom = [ox, oy, oyaw]
             self.distance_m, self.min_clearance_m = distance, best
+
+    def _step_free(
+        self,
+        direct: _Direct,
+        err: np.ndarray,
+        tx: float,
+        ty: float,
+        tw: float,
+        dv: float,
+        dw: float,
+    ) -> None:
+        """:meth:`_step_direct` for a tick with no wall within reach (:meth:`_contact_free`).
+
+        What ``cpSpaceStep`` does to a lone body that touches nothing is its position phase,
+        ``cpBodyUpdatePosition`` (``p += (v + v_bias)·dt``, ``a += (w + w_bias)·dt``; the bias
+        velocities are 0 without contacts), then the velocity callback
+        (:meth:`_drive_velocity`): the broadphase finds no pair, the solver has nothing to
+        solve. Here that arithmetic runs on plain floats, in the same order, and the body's
+        position, angle and velocities are written back once at the end; the clearance query
+        runs only while a wall could still be nearer than the best so far (it cannot come
+        within ``FREE_MARGIN_M``). The same numbers as full steps (a test checks)."""
+        lib, cp_body = direct.lib, direct.body
+        radius = self.config.robot.radius_m
+        h = self._h
+        cos, sin, hypot = math.cos, math.sin, math.hypot
+        p, v = lib.cpBodyGetPosition(cp_body), lib.cpBodyGetVelocity(cp_body)
+        px, py, bvx, bvy = p.x, p.y, v.x, v.y
+        a, bw = lib.cpBodyGetAngle(cp_body), lib.cpBodyGetAngularVelocity(cp_body)
+        vx, vy, wz = self._vx, self._vy, self._wz
+        ox, oy, oyaw = self._odom
+        distance, best = self.distance_m, self.min_clearance_m
+        query = best >= FREE_MARGIN_M - 1e-9  # else no wall can come nearer than best
+        for lin_err, ang_err in err.tolist():
+            vx += max(-dv, min(dv, tx - vx))
+            vy += max(-dv, min(dv, ty - vy))
+            wz += max(-dw, min(dw, tw - wz))
+            c, s = cos(a), sin(a)
+            # the position phase, then the drive's velocity at the new angle
+            x1, y1, angle = px + bvx * h, py + bvy * h, a + bw * h
+            ca, sa = cos(angle), sin(angle)
+            bvx, bvy, bw = vx * ca - vy * sa, vx * sa + vy * ca, wz
+            dx, dy, dyaw = x1 - px, y1 - py, angle - a
+            distance += hypot(dx, dy)
+            forward = dx * c + dy * s
+            lateral = -dx * s + dy * c
+            forward *= 1.0 + lin_err
+            lateral *= 1.0 + lin_err
+            dyaw *= 1.0 + ang_err
+            oc, os_ = cos(oyaw), sin(oyaw)
+            ox, oy, oyaw = (
+                ox + forward * oc - lateral * os_,
+                oy + forward * os_ + lateral * oc,
+                oyaw + dyaw,
+            )
+            if query:
+                reach = radius + max(best, 0.0)
+                found = lib.cpSpacePointQueryNearest(
+                    direct.space, (x1, y1), reach, direct.walls_only, direct.info
+                )
+                if found != direct.ffi.NULL:
+                    best = min(best, direct.info.distance - radius)
+            px, py, a = x1, y1, angle
+            self._substeps += 1
+        lib.cpBodySetAngle(cp_body, a)
+        lib.cpBodySetPosition(cp_body, (px, py))
+        lib.cpBodySetVelocity(cp_body, (bvx, bvy))
+        lib.cpBodySetAngularVelocity(cp_body, bw)
+        self._vx, self._vy, self._wz = vx, vy, wz
+        self._odom = [ox, oy, oyaw]
+        self.distance_m, self.min_clearance_m = distance, best
 
     def _update_clearance(self, x: float, y: float) -> None:
         radius = self.config.robot.radius_m
