@@ -158,6 +158,8 @@ class World:
         )
         self.shape.filter = pymunk.ShapeFilter(categories=0b1)
         self._direct = _Direct.make(self.space, self.body, self._walls_only)
+        self._free_state = np.empty(12)  # _step_free's kernel state (_physics_kernel)
+        self._free_moves = np.empty((0, 4))
 
     # --- contacts -----------------------------------------------------------------------------
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -389,43 +391,43 @@ class World:
         ``cpBodyUpdatePosition`` (``p += (v + v_bias)·dt``, ``a += (w + w_bias)·dt``; the bias
         velocities are 0 without contacts), then the velocity callback
         (:meth:`_drive_velocity`): the broadphase finds no pair, the solver has nothing to
-        solve. Here that arithmetic runs on plain floats, in the same order, and the body's
-        position, angle and velocities are written back once at the end; the clearance query
-        runs only while a wall could still be nearer than the best so far (it cannot come
-        within ``FREE_MARGIN_M``). The same numbers as full steps (a test checks)."""
+        solve. That arithmetic, with the ramp and the odometry, runs in one compiled kernel
+        (``_physics_kernel``) in the same order; the body's position, angle and velocities are
+        written back once at the end. The distance is added up here (``math.hypot``, as in
+        :meth:`_step_direct`); the clearance query runs only while a wall could still be
+        nearer than the best so far (none comes within ``FREE_MARGIN_M``). The same numbers
+        as full steps (a test checks)."""
+        from pico_fsm.sim._physics_kernel import free_substeps_kernel
+
         lib, cp_body = direct.lib, direct.body
         radius = self.config.robot.radius_m
-        h = self._h
-        cos, sin, hypot = math.cos, math.sin, math.hypot
         p, v = lib.cpBodyGetPosition(cp_body), lib.cpBodyGetVelocity(cp_body)
-        px, py, bvx, bvy = p.x, p.y, v.x, v.y
-        a, bw = lib.cpBodyGetAngle(cp_body), lib.cpBodyGetAngularVelocity(cp_body)
-        vx, vy, wz = self._vx, self._vy, self._wz
         ox, oy, oyaw = self._odom
+        state = self._free_state
+        state[:] = (
+            p.x,
+            p.y,
+            lib.cpBodyGetAngle(cp_body),
+            v.x,
+            v.y,
+            lib.cpBodyGetAngularVelocity(cp_body),
+            self._vx,
+            self._vy,
+            self._wz,
+            ox,
+            oy,
+            oyaw,
+        )
+        n = err.shape[0]
+        if self._free_moves.shape[0] < n:
+            self._free_moves = np.empty((n, 4))
+        moves = self._free_moves
+        free_substeps_kernel(err, state, tx, ty, tw, dv, dw, self._h, moves)
+        hypot = math.hypot
         distance, best = self.distance_m, self.min_clearance_m
         query = best >= FREE_MARGIN_M - 1e-9  # else no wall can come nearer than best
-        for lin_err, ang_err in err.tolist():
-            vx += max(-dv, min(dv, tx - vx))
-            vy += max(-dv, min(dv, ty - vy))
-            wz += max(-dw, min(dw, tw - wz))
-            c, s = cos(a), sin(a)
-            # the position phase, then the drive's velocity at the new angle
-            x1, y1, angle = px + bvx * h, py + bvy * h, a + bw * h
-            ca, sa = cos(angle), sin(angle)
-            bvx, bvy, bw = vx * ca - vy * sa, vx * sa + vy * ca, wz
-            dx, dy, dyaw = x1 - px, y1 - py, angle - a
+        for x1, y1, dx, dy in moves[:n].tolist():
             distance += hypot(dx, dy)
-            forward = dx * c + dy * s
-            lateral = -dx * s + dy * c
-            forward *= 1.0 + lin_err
-            lateral *= 1.0 + lin_err
-            dyaw *= 1.0 + ang_err
-            oc, os_ = cos(oyaw), sin(oyaw)
-            ox, oy, oyaw = (
-                ox + forward * oc - lateral * os_,
-                oy + forward * os_ + lateral * oc,
-                oyaw + dyaw,
-            )
             if query:
                 reach = radius + max(best, 0.0)
                 found = lib.cpSpacePointQueryNearest(
@@ -433,8 +435,8 @@ class World:
                 )
                 if found != direct.ffi.NULL:
                     best = min(best, direct.info.distance - radius)
-            px, py, a = x1, y1, angle
-            self._substeps += 1
+        self._substeps += n
+        px, py, a, bvx, bvy, bw, vx, vy, wz, ox, oy, oyaw = state.tolist()
         lib.cpBodySetAngle(cp_body, a)
         lib.cpBodySetPosition(cp_body, (px, py))
         lib.cpBodySetVelocity(cp_body, (bvx, bvy))
