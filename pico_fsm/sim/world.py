@@ -158,6 +158,9 @@ class World:
         )
         self.shape.filter = pymunk.ShapeFilter(categories=0b1)
         self._direct = _Direct.make(self.space, self.body, self._walls_only)
+        odo = config.odometry
+        self._odo_sigma = np.array([odo.linear_sigma, odo.angular_sigma])
+        self._odo_bias = np.array([odo.linear_bias, odo.angular_bias])
         self._free_state = np.empty(12)  # _step_free's kernel state (_physics_kernel)
         self._free_moves = np.empty((0, 4))
 
@@ -232,8 +235,11 @@ class World:
         target = base.capped(twist, self.config.robot)
         odo = self.config.odometry
         if odo.enabled:
-            err = self.rng.normal(0.0, 1.0, (n, 2)) * (odo.linear_sigma, odo.angular_sigma)
-            err += (odo.linear_bias, odo.angular_bias)
+            # rng.normal(0, 1, (n, 2)) * sigmas + biases: normal(0, 1) is 0 + 1 * the same
+            # standard normal draw, and a signed zero vanishes in the bias's sum
+            err = self.rng.standard_normal((n, 2))
+            err *= self._odo_sigma
+            err += self._odo_bias
         else:
             err = np.zeros((n, 2))
         slip = self.faults.odometry_slip(self.time)
