@@ -313,10 +313,12 @@ def mean_rows_kernel(held: np.ndarray) -> np.ndarray:
     k, n = held.shape
     out = np.empty(n)
     for j in range(n):
-        s = held[0, j]
-        for i in range(1, k):
-            s += held[i, j]
-        out[j] = s / k
+        out[j] = held[0, j]
+    for i in range(1, k):  # row by row: each column's sum in the same order, vectorised
+        for j in range(n):
+            out[j] += held[i, j]
+    for j in range(n):
+        out[j] /= k
     return out
 
 
