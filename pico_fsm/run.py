@@ -493,7 +493,7 @@ def _record(t: float, pose: Pose, behaviour: Any, twist: Twist, percept: Percept
         drive=behaviour.drive,
         linear_x=twist.linear_x,
         angular_z=twist.angular_z,
-        min_range_m=min((m.distance for m in minima), default=math.inf),
+        min_range_m=min([m.distance for m in minima], default=math.inf),
     )
 
 

@@ -199,8 +199,18 @@ class World:
 
     @property
     def pose(self) -> Pose:
+        x, y, angle = self._body_xya()
+        return Pose(x, y, base.wrap_angle(angle))
+
+    def _body_xya(self) -> tuple[float, float, float]:
+        """The body's position and angle: pymunk's ``body.position`` and ``body.angle`` (the
+        same C getters, without the wrappers when :class:`_Direct` has them)."""
+        direct = self._direct
+        if direct is not None:
+            p = direct.lib.cpBodyGetPosition(direct.body)
+            return p.x, p.y, direct.lib.cpBodyGetAngle(direct.body)
         x, y = self.body.position
-        return Pose(float(x), float(y), base.wrap_angle(self.body.angle))
+        return float(x), float(y), float(self.body.angle)
 
     @property
     def drive(self) -> base.Drive:
@@ -464,8 +474,7 @@ class World:
 
     def true_ranges(self) -> np.ndarray:
         """Exact distances along each beam from the laser's origin (``inf``: no wall)."""
-        x, y = self.body.position
-        yaw = self.body.angle
+        x, y, yaw = self._body_xya()
         off = self.config.laser.mount_offset_m
         origin = (x + off * math.cos(yaw), y + off * math.sin(yaw))
         return self.caster.cast(origin, yaw, self.angles)
