@@ -221,9 +221,11 @@ def add_noise(
     # scales (numpy's Generator draws standard normals faster without a loc and scale)
     gauss = np.asarray(rng.standard_normal(n)) if noise.range_sigma_m > 0 else none
     k = min(noise.body_beams, n // 2)
-    body_u = rng.uniform(0.0, 1.0, 2 * k) if noise.body_artefact and k > 0 else none
+    # rng.uniform(0, 1, size) is 0 + 1 * rng.random(size), draw for draw (random() skips the
+    # bounds' broadcasting)
+    body_u = rng.random(2 * k) if noise.body_artefact and k > 0 else none
     first, stop, d = -1, -1, 0.0
-    if noise.dust_probability > 0 and rng.uniform() < noise.dust_probability:
+    if noise.dust_probability > 0 and rng.random() < noise.dust_probability:
         first = int(rng.integers(0, n))
         d = float(rng.uniform(noise.dust_min_m, noise.dust_max_m))
         stop = min(first + noise.dust_beams, n)
