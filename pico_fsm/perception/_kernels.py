@@ -116,6 +116,58 @@ def sliding_min_kernel(a: np.ndarray, h: int, out: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
+def sliding_min_max_kernel(
+    a: np.ndarray, valid: np.ndarray, h: int, lo: np.ndarray, hi: np.ndarray
+) -> None:
+    """:func:`sliding_min_kernel` of ``a`` where ``valid`` (inf elsewhere) into ``lo``, and in
+    the same passes the sliding maximum (-inf elsewhere) into ``hi``: the values of
+    ``-sliding_min(-a)`` exactly (negation is exact and reverses every comparison, NaN fails
+    both)."""
+    n = a.shape[0]
+    if h <= 0:
+        for i in range(n):
+            lo[i] = a[i] if valid[i] else np.inf
+            hi[i] = a[i] if valid[i] else -np.inf
+        return
+    w = 2 * h + 1
+    length = -(-(n + 2 * h) // w) * w  # h of padding before, the rest after
+    fmin = np.empty(length)
+    bmin = np.empty(length)
+    fmax = np.empty(length)
+    bmax = np.empty(length)
+    for b0 in range(0, length, w):
+        m = np.inf
+        big = -np.inf
+        for j in range(b0, b0 + w):
+            k = j - h
+            if 0 <= k < n and valid[k]:
+                v = a[k]
+                if v < m:
+                    m = v
+                if v > big:
+                    big = v
+            fmin[j] = m
+            fmax[j] = big
+        m = np.inf
+        big = -np.inf
+        for j in range(b0 + w - 1, b0 - 1, -1):
+            k = j - h
+            if 0 <= k < n and valid[k]:
+                v = a[k]
+                if v < m:
+                    m = v
+                if v > big:
+                    big = v
+            bmin[j] = m
+            bmax[j] = big
+    for i in range(n):
+        x, y = bmin[i], fmin[i + w - 1]
+        lo[i] = x if x < y else y
+        x, y = bmax[i], fmax[i + w - 1]
+        hi[i] = x if x > y else y
+
+
+@njit(cache=True, nogil=True)
 def _one_per_plateau(
     cand: np.ndarray, k: int, lo: np.ndarray, hi: np.ndarray, h: int, tolerance: float
 ) -> np.ndarray:
@@ -147,17 +199,9 @@ def extrema_kernel(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``extrema.extremum_indices`` without the prominence cut: (minima, maxima) indices."""
     n = a.shape[0]
-    masked = np.empty(n)
-    for i in range(n):
-        masked[i] = a[i] if valid[i] else np.inf
     lo = np.empty(n)
-    sliding_min_kernel(masked, h, lo)
-    for i in range(n):
-        masked[i] = -a[i] if valid[i] else np.inf
     hi = np.empty(n)
-    sliding_min_kernel(masked, h, hi)
-    for i in range(n):
-        hi[i] = -hi[i]
+    sliding_min_max_kernel(a, valid, h, lo, hi)
     counts = np.empty(n + 1, dtype=np.int64)
     counts[0] = 0
     for i in range(n):
