@@ -108,9 +108,10 @@ def _finish_step(space: pymunk.Space) -> None:
 
 
 # Clearance kept to every wall, beyond the farthest PICO can move in a tick, for that tick's
-# substeps to skip contact detection (World._contact_free). Not a tuning value: with any margin
-# the runs are the same (chipmunk's contacts begin at touching); the margin keeps every tick
-# within a few substeps of a contact, where chipmunk still holds an arbiter, on the full step.
+# substeps to skip contact detection (World._contact_free). Not a tuning value: it only has to
+# keep free ticks away from where chipmunk could still hold an arbiter (a contact, or one cached
+# for 3 steps after it ends, whose impulses would warm-start the next contact). 5 cm is 20
+# substeps at full speed from touching, so free ticks change nothing (a test checks).
 FREE_MARGIN_M = 0.05
 
 
