@@ -107,6 +107,14 @@ def _finish_step(space: pymunk.Space) -> None:
     space._post_step_callbacks.clear()
 
 
+# Clearance kept to every wall, beyond the farthest PICO can move in a tick, for that tick's
+# substeps to skip contact detection (World._contact_free). Not a tuning value: it only has to
+# keep free ticks away from where chipmunk could still hold an arbiter (a contact, or one cached
+# for 3 steps after it ends, whose impulses would warm-start the next contact). 5 cm is 20
+# substeps at full speed from touching, so free ticks change nothing (a test checks).
+FREE_MARGIN_M = 0.05
+
+
 class World:
     """PICO in a maze. Only simulated time; every random draw comes from ``rng``."""
 
@@ -151,6 +159,11 @@ class World:
         )
         self.shape.filter = pymunk.ShapeFilter(categories=0b1)
         self._direct = _Direct.make(self.space, self.body, self._walls_only)
+        odo = config.odometry
+        self._odo_sigma = np.array([odo.linear_sigma, odo.angular_sigma])
+        self._odo_bias = np.array([odo.linear_bias, odo.angular_bias])
+        self._free_state = np.empty(12)  # _step_free's kernel state (_physics_kernel)
+        self._free_moves = np.empty((0, 4))
 
     # --- contacts -----------------------------------------------------------------------------
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -187,8 +200,18 @@ class World:
 
     @property
     def pose(self) -> Pose:
+        x, y, angle = self._body_xya()
+        return Pose(x, y, base.wrap_angle(angle))
+
+    def _body_xya(self) -> tuple[float, float, float]:
+        """The body's position and angle: pymunk's ``body.position`` and ``body.angle`` (the
+        same C getters, without the wrappers when :class:`_Direct` has them)."""
+        direct = self._direct
+        if direct is not None:
+            p = direct.lib.cpBodyGetPosition(direct.body)
+            return p.x, p.y, direct.lib.cpBodyGetAngle(direct.body)
         x, y = self.body.position
-        return Pose(float(x), float(y), base.wrap_angle(self.body.angle))
+        return float(x), float(y), float(self.body.angle)
 
     @property
     def drive(self) -> base.Drive:
@@ -223,8 +246,11 @@ class World:
         target = base.capped(twist, self.config.robot)
         odo = self.config.odometry
         if odo.enabled:
-            err = self.rng.normal(0.0, 1.0, (n, 2)) * (odo.linear_sigma, odo.angular_sigma)
-            err += (odo.linear_bias, odo.angular_bias)
+            # rng.normal(0, 1, (n, 2)) * sigmas + biases: normal(0, 1) is 0 + 1 * the same
+            # standard normal draw, and a signed zero vanishes in the bias's sum
+            err = self.rng.standard_normal((n, 2))
+            err *= self._odo_sigma
+            err += self._odo_bias
         else:
             err = np.zeros((n, 2))
         slip = self.faults.odometry_slip(self.time)
@@ -237,7 +263,10 @@ class World:
         tx, ty, tw = target.linear_x, target.linear_y, target.angular_z
         direct = self._direct
         if direct is not None and direct.ready():
-            self._step_direct(direct, err, tx, ty, tw, dv, dw)
+            if self._contact_free(direct, n, tx, ty):
+                self._step_free(direct, err, tx, ty, tw, dv, dw)
+            else:
+                self._step_direct(direct, err, tx, ty, tw, dv, dw)
             return
         body, space = self.body, self.space
         cos, sin, hypot = math.cos, math.sin, math.hypot
@@ -272,6 +301,21 @@ class World:
             ]
             self._update_clearance(x1, y1)
             x0, y0, heading = x1, y1, angle
+
+    def _contact_free(self, direct: _Direct, n: int, tx: float, ty: float) -> bool:
+        """Whether no wall can be touched in the next ``n`` substeps: not touching now, and no
+        wall within the farthest PICO can move in them (at the larger of its speed now and
+        the command's, the ramp lying between) plus :data:`FREE_MARGIN_M`. Then contacts
+        need not be looked for (see :meth:`_step_direct`)."""
+        if self._touching:
+            return False
+        speed = math.hypot(max(abs(self._vx), abs(tx)), max(abs(self._vy), abs(ty)))
+        p = direct.lib.cpBodyGetPosition(direct.body)
+        reach = self.config.robot.radius_m + FREE_MARGIN_M + n * self._h * speed
+        found = direct.lib.cpSpacePointQueryNearest(
+            direct.space, (p.x, p.y), reach, direct.walls_only, direct.info
+        )
+        return found == direct.ffi.NULL
 
     def _step_direct(
         self,
@@ -348,6 +392,76 @@ class World:
             self._odom = [ox, oy, oyaw]
             self.distance_m, self.min_clearance_m = distance, best
 
+    def _step_free(
+        self,
+        direct: _Direct,
+        err: np.ndarray,
+        tx: float,
+        ty: float,
+        tw: float,
+        dv: float,
+        dw: float,
+    ) -> None:
+        """:meth:`_step_direct` for a tick with no wall within reach (:meth:`_contact_free`).
+
+        What ``cpSpaceStep`` does to a lone body that touches nothing is its position phase,
+        ``cpBodyUpdatePosition`` (``p += (v + v_bias)·dt``, ``a += (w + w_bias)·dt``; the bias
+        velocities are 0 without contacts), then the velocity callback
+        (:meth:`_drive_velocity`): the broadphase finds no pair, the solver has nothing to
+        solve. That arithmetic, with the ramp and the odometry, runs in one compiled kernel
+        (``_physics_kernel``) in the same order; the body's position, angle and velocities are
+        written back once at the end. The distance is added up here (``math.hypot``, as in
+        :meth:`_step_direct`); the clearance query runs only while a wall could still be
+        nearer than the best so far (none comes within ``FREE_MARGIN_M``). The same numbers
+        as full steps (a test checks)."""
+        from pico_fsm.sim._physics_kernel import free_substeps_kernel
+
+        lib, cp_body = direct.lib, direct.body
+        radius = self.config.robot.radius_m
+        p, v = lib.cpBodyGetPosition(cp_body), lib.cpBodyGetVelocity(cp_body)
+        ox, oy, oyaw = self._odom
+        state = self._free_state
+        state[:] = (
+            p.x,
+            p.y,
+            lib.cpBodyGetAngle(cp_body),
+            v.x,
+            v.y,
+            lib.cpBodyGetAngularVelocity(cp_body),
+            self._vx,
+            self._vy,
+            self._wz,
+            ox,
+            oy,
+            oyaw,
+        )
+        n = err.shape[0]
+        if self._free_moves.shape[0] < n:
+            self._free_moves = np.empty((n, 4))
+        moves = self._free_moves
+        free_substeps_kernel(err, state, tx, ty, tw, dv, dw, self._h, moves)
+        hypot = math.hypot
+        distance, best = self.distance_m, self.min_clearance_m
+        query = best >= FREE_MARGIN_M - 1e-9  # else no wall can come nearer than best
+        for x1, y1, dx, dy in moves[:n].tolist():
+            distance += hypot(dx, dy)
+            if query:
+                reach = radius + max(best, 0.0)
+                found = lib.cpSpacePointQueryNearest(
+                    direct.space, (x1, y1), reach, direct.walls_only, direct.info
+                )
+                if found != direct.ffi.NULL:
+                    best = min(best, direct.info.distance - radius)
+        self._substeps += n
+        px, py, a, bvx, bvy, bw, vx, vy, wz, ox, oy, oyaw = state.tolist()
+        lib.cpBodySetAngle(cp_body, a)
+        lib.cpBodySetPosition(cp_body, (px, py))
+        lib.cpBodySetVelocity(cp_body, (bvx, bvy))
+        lib.cpBodySetAngularVelocity(cp_body, bw)
+        self._vx, self._vy, self._wz = vx, vy, wz
+        self._odom = [ox, oy, oyaw]
+        self.distance_m, self.min_clearance_m = distance, best
+
     def _update_clearance(self, x: float, y: float) -> None:
         radius = self.config.robot.radius_m
         if self._touching:
@@ -361,8 +475,7 @@ class World:
 
     def true_ranges(self) -> np.ndarray:
         """Exact distances along each beam from the laser's origin (``inf``: no wall)."""
-        x, y = self.body.position
-        yaw = self.body.angle
+        x, y, yaw = self._body_xya()
         off = self.config.laser.mount_offset_m
         origin = (x + off * math.cos(yaw), y + off * math.sin(yaw))
         return self.caster.cast(origin, yaw, self.angles)
