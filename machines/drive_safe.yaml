@@ -46,7 +46,10 @@ defaults:
     # ... and the maze axis PICO drives along, which Enter Crossing holds (hold_entry_axis), if
     # PICO is within this of it (further off, after a Safety turn, the nearest axis is held)
     axis_within_deg: 20.0
-  trace_room: {sample_m: 0.25}
+  # join_m: two room tracks this near are one free space — a replay may switch from one to
+  # the other there (less than twice Safety's 0.30 m: tracks on both sides of a thin wall are
+  # farther apart). Without it a replay drove both whole tracks round a room (1.6 x).
+  trace_room: {sample_m: 0.25, join_m: 0.3}
   # A mouth is recorded as the point of its corridor's centre line beside PICO (from the wall
   # pair, as RoomMouth's corridor_of_any_width reads it), and met again up to along_m along its
   # corridor (within the Mapper's loop tolerance across it): a wide corridor's pair shows up
@@ -205,6 +208,12 @@ states:
       line_turn_deg: 15.0        # ... on the mouth's line beyond this (square to the corridor)
       turn_rps: 0.6
       slow_down: 0.6
+      # the laser view the straight lines are checked in: Safety's (wall_too_close's running
+      # median of the raw scan where it reads this much nearer). In the averaged view a thin
+      # wall end reads several cm too far: the lines grazed it, Safety, again and again, and
+      # ShortcutFailed followed the wall round the room after all (replay 1.6-2.4 x).
+      raw_window_deg: 5.0
+      corner_margin_m: 0.08
 
   # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
   # crossing centre where choose_direction could read a sign: PICO looks round once it is in

@@ -138,3 +138,18 @@ def test_the_way_s_room_is_crossed_by_position_when_it_is_not_seen_as_one() -> N
     assert plan.room_target is not None and plan.room_target.xy == (2.0, 2.0)
     plan.leave_room((2.0, 2.0))
     assert not planned_room(at(0.5, 0.1))  # crossed once
+
+
+def test_a_thin_wall_end_the_averaging_smears_blocks_the_line_in_safetys_view() -> None:
+    # A thin wall end 0.3 m left of the line to a point 2 m ahead: the raw scan has it 0.8 m
+    # ahead, the averaged ranges (the wide close-range window) smear it to 5 m. In the
+    # averaged view the line is free and ToMouth drove by it into Safety again and again (EMC
+    # pick 2 s849236: 1.64 x); in Safety's view (raw_window_deg) it is not.
+    raw = np.full(ANGLES.size, 5.0)
+    end = np.abs(ANGLES - math.atan2(0.3, 0.8)) < math.radians(3.0)
+    raw[end] = math.hypot(0.8, 0.3)
+    p = Percept(0.0, Extrema((), ()), np.full(ANGLES.size, 5.0), ANGLES, ORIGIN, raw=raw)
+    point = np.array([[2.0, 0.0]])
+    assert visible(p, point, 0.35).tolist() == [True]  # the averaged view only
+    assert visible(p, point, 0.35, raw_window_deg=5.0, corner_margin_m=0.08).tolist() == [False]
+    assert visible(p, point, 0.25, raw_window_deg=5.0, corner_margin_m=0.08).tolist() == [True]

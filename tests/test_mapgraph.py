@@ -347,7 +347,9 @@ def test_a_room_explored_along_its_wall_is_replayed_straight_across(tmp_path, ca
     code, explored = _run_json(capsys, str(maze), "--out", str(tmp_path / "explore"))
     assert code == 0 and explored["solved"] and not explored["collisions"]
     graph = explored["mapped_graph"]
-    assert graph["nodes"][0].get("room") == 0 and len(graph["room_passages"]) == 2
+    # the two passages driven (spawn to the dead end's mouth, and on round to the other), and
+    # the spawn to the other mouth where the second track meets the first (trace_room.join_m)
+    assert graph["nodes"][0].get("room") == 0 and len(graph["room_passages"]) == 3
     code, replayed = _run_json(
         capsys, str(maze), "--replay", str(tmp_path / "explore" / "summary.json")
     )

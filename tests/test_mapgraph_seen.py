@@ -159,3 +159,40 @@ def test_a_view_meeting_a_corridor_driven_across_it_splits_it_at_a_node_only_see
     assert due is not None and due[1] == "left"  # heading west, south is its left
     plan.take_turn(due[0])
     assert plan.turn_due((2.0, 4.0), -0.5 * math.pi, reach_m=0.25) is None  # done
+
+
+def test_two_room_tracks_that_meet_are_one_free_space_a_replay_switches_at() -> None:
+    # PICO spawns in a room at (0, 0), follows its wall east along y = 0 and round north to a
+    # mouth at (4, 3) whose corridor is a dead end; back in the room it follows the wall the
+    # other way round — north from (4, 3)'s side, west along y = 3, down x = 0 and east along
+    # y = 0.1 again — to a mouth at (2, 0.1) heading south, out to the exit. The way out is
+    # along the first track to where the second meets it at (2, 0) and down: 2 m, not the two
+    # whole tracks (7 m + 10 m) round the room.
+    def explore(join_m: float) -> MapGraph:
+        g = MapGraph((0.0, 0.0), start_heading=E)
+        g.enter_room((0.0, 0.0), E, start=True)
+        for x in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0):
+            g.trace((x, 0.0), join_m=join_m)
+        for y in (0.5, 1.0, 1.5, 2.0, 2.5):
+            g.trace((4.0, y), join_m=join_m)
+        dead = g.leave_room((4.0, 3.0), N)
+        g.dead_end()
+        g.enter_room((4.0, 3.0), S)
+        for xy in [(3.5, 3.0), (2.5, 3.0), (1.5, 3.0), (0.5, 3.0), (0.0, 2.5), (0.0, 1.5)]:
+            g.trace(xy, join_m=join_m)
+        for xy in [(0.0, 0.5), (0.5, 0.1), (1.0, 0.1), (1.5, 0.1)]:
+            g.trace(xy, join_m=join_m)
+        mouth = g.leave_room((2.0, 0.1), S)
+        assert dead != mouth
+        g.exit_at((2.0, -1.0))
+        return g
+
+    apart = explore(0.0)  # not joined: round both tracks
+    way = apart.shortest_way()
+    assert way is not None and way.length_m > 15.0
+    g = explore(0.3)
+    way = g.shortest_way()
+    assert way is not None and way.length_m == pytest.approx(2.0 + 0.1 + 1.1, abs=0.05)
+    (room,) = ReplayPlan([], graph=g.to_dict()).rooms
+    assert room.track[0] == (0.0, 0.0) and room.track[-1] == (2.0, 0.1)
+    assert max(y for _, y in room.track) < 0.2  # along y = 0, never round by y = 3

@@ -59,6 +59,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from pico_fsm.behaviour.loops import XY
 
 __all__ = [
@@ -226,6 +228,7 @@ class MapGraph:
         self._track: list[XY] | None = None  # driven in the room since ...
         self._track_from: int | None = None  # ... this node
         self._tolerance_m = 0.5  # the last tolerance an event was given: a node on a track
+        self._join_m = 0.0  # tracks this near are joined (the last trace's ``join_m``; 0: never)
         self._view_params: tuple[float, float, float] | None = None  # the last see's
 
     @property
@@ -333,11 +336,13 @@ class MapGraph:
         self._track, self._track_from = [xy], node
         return node
 
-    def trace(self, at: XY, sample_m: float = 0.25) -> None:
+    def trace(self, at: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``at`` in the room it is in: a point of the room passage's track when
-        ``sample_m`` or more from the last."""
+        ``sample_m`` or more from the last. Where two passages' tracks come within ``join_m``
+        of each other, PICO can go from one to the other there (:meth:`_join_tracks`)."""
         if self._in_room is None or self._track is None:
             return
+        self._join_m = join_m
         xy = (float(at[0]), float(at[1]))
         if math.dist(self._track[-1], xy) >= sample_m:
             self._track.append(xy)
@@ -786,6 +791,54 @@ class MapGraph:
             self.passages[key] = RoomPassage(start, node, points, length)
             for other in range(len(self.nodes)):
                 self._track_link(self.passages[key], other)
+            self._join_tracks()
+
+    def _join_tracks(self, rounds: int = 3) -> None:
+        # Two room passages whose tracks come within ``_join_m`` of each other (PICO drove
+        # the same free space twice, e.g. round a room and back along part of its wall, or into
+        # the same room again by another mouth): a passage from an end of one, along it to the
+        # nearest point of the other, along that to one of its ends, where that is shorter than
+        # any known between the two ends. Else a replay drives both whole tracks, the long way
+        # round (up to 13 m in a 5 x 5 maze, 1.6 x its shortest way).
+        if self._join_m <= 0.0:
+            return
+        for _ in range(rounds):
+            changed = False
+            passages = list(self.passages.values())
+            for p in passages:
+                for q in passages:
+                    if p is not q:
+                        changed |= self._join(p, q)
+            if not changed:
+                return
+
+    def _join(self, p: RoomPassage, q: RoomPassage) -> bool:
+        changed = False
+        for start in (p.a, p.b):
+            for end in (q.a, q.b):
+                if start == end:
+                    continue
+                first = np.array(p.from_(start), dtype=float)
+                second = np.array(q.from_(q.a if end == q.b else q.b), dtype=float)  # to end
+                along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(first, axis=0).T))))
+                steps = np.hypot(*np.diff(second, axis=0).T)
+                rest = np.concatenate((np.cumsum(steps[::-1])[::-1], [0.0]))
+                gap = np.hypot(
+                    first[:, None, 0] - second[None, :, 0], first[:, None, 1] - second[None, :, 1]
+                )
+                cost = np.where(gap <= self._join_m, along[:, None] + gap + rest[None, :], np.inf)
+                i, j = np.unravel_index(int(np.argmin(cost)), cost.shape)
+                length = float(cost[i, j])
+                key = frozenset({start, end})
+                known = self.passages.get(key)
+                if math.isinf(length) or (known is not None and length >= known.length_m - 1e-6):
+                    continue
+                track = tuple(
+                    (float(x), float(y)) for x, y in (*first[: i + 1], *second[j:])
+                )
+                self.passages[key] = RoomPassage(start, end, track, length)
+                changed = True
+        return changed
 
     def _track_link(self, passage: RoomPassage, node: int) -> None:
         # A crossing within tolerance of a room passage's track, away from both its ends,

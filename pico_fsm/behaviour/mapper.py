@@ -377,9 +377,10 @@ class Mapper(RoomMapping):
         heading = None if heading_rad is None else heading_index(heading_rad)
         return super().at_dead_mouth(xy, tolerance_m, heading)
 
-    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
-        """PICO is at ``xy`` in a room: the graph's room passage gets the point."""
-        self.graph.trace(xy, sample_m)
+    def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
+        """PICO is at ``xy`` in a room: the graph's room passage gets the point (tracks
+        ``join_m`` apart are joined: :meth:`MapGraph.trace`)."""
+        self.graph.trace(xy, sample_m, join_m)
 
     @property
     def room_target(self) -> None:

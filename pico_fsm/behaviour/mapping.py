@@ -125,7 +125,7 @@ class CrossingMap(Protocol):
         """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only
         (PICO heading ``heading_rad``, odometry yaw: the mouth's axis)."""
 
-    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+    def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room (every tick there): what exploring drove across it."""
 
     def poses(self) -> list[list[float] | None]:

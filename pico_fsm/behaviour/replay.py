@@ -383,7 +383,7 @@ class ReplayPlan:
         """Out of the room (or the crossing given up): no mouth to make for any more."""
         self._room_target = None
 
-    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+    def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """A replay records no room passages."""
 
     def at_dead_mouth(

@@ -26,7 +26,12 @@ import math
 
 import numpy as np
 
-from pico_fsm.behaviour.geometry import readable_ranges, scan_points, wrap_angle
+from pico_fsm.behaviour.geometry import (
+    percept_safety_ranges,
+    readable_ranges,
+    scan_points,
+    wrap_angle,
+)
 from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
@@ -51,35 +56,63 @@ def line_offsets(xy: XY, mouth: XY, axis_rad: float) -> tuple[float, float]:
     return dx * c + dy * s, -dx * s + dy * c
 
 
-def visible(percept: Percept, points: np.ndarray, clearance_m: float) -> np.ndarray:
+def visible(
+    percept: Percept,
+    points: np.ndarray,
+    clearance_m: float,
+    raw_window_deg: float | None = None,
+    corner_margin_m: float = 0.08,
+) -> np.ndarray:
     """Per odometry point (rows of ``points``): whether the straight line from PICO to it is
     free, in the latest view, of anything nearer than ``clearance_m`` to it, and the beam
     towards it usable and reading at least that far. A point outside the laser's field of view
     is not; nor is one whose own beam is masked (averaging while PICO turns on the spot masks
-    beams, and a wall there would then block nothing)."""
+    beams, and a wall there would then block nothing). With ``raw_window_deg`` the view is
+    Safety's (``safety_ranges``: a wall end the averaging smears several cm too far is taken
+    from the raw scan, as ``wall_too_close`` takes it)."""
     pose = percept.odometry
     rel = points - np.array([pose.x, pose.y])
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     fx, fy = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]  # robot frame
     dist = np.hypot(fx, fy)
     angles = np.asarray(percept.angles)
-    ox, oy = scan_points(percept)
+    ranges = _view_ranges(percept, raw_window_deg, corner_margin_m)
+    if raw_window_deg is None:
+        ox, oy = scan_points(percept)
+    else:
+        usable = np.isfinite(ranges) & (ranges > 0)
+        ox, oy = ranges[usable] * np.cos(angles[usable]), ranges[usable] * np.sin(angles[usable])
     ux, uy = fx / np.maximum(dist, 1e-9), fy / np.maximum(dist, 1e-9)
     along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
     across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
     blocked = (along > 0.0) & (along < dist[:, None] + clearance_m) & (across < clearance_m)
     bearing = np.arctan2(fy, fx)
     in_view = (bearing >= angles[0]) & (bearing <= angles[-1]) if len(angles) else bearing < 0
-    return in_view & ~blocked.any(axis=1) & _beam_reaches(percept, bearing, dist - clearance_m)
+    reaches = _beam_reaches(percept, ranges, bearing, dist - clearance_m)
+    return in_view & ~blocked.any(axis=1) & reaches
 
 
-def _beam_reaches(percept: Percept, bearing: np.ndarray, dist: np.ndarray) -> np.ndarray:
+def _view_ranges(
+    percept: Percept, raw_window_deg: float | None, corner_margin_m: float
+) -> np.ndarray:
+    # The averaged ranges as readable_ranges gives them, or Safety's (see ``visible``).
+    if raw_window_deg is None or percept.raw is None:
+        return readable_ranges(percept)
+    ranges = percept_safety_ranges(percept, raw_window_deg, corner_margin_m)
+    ranges = np.nan_to_num(np.asarray(ranges, dtype=float), nan=0.0, posinf=np.inf)
+    if percept.valid is not None and len(percept.valid) == len(percept.angles):
+        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
+    return ranges
+
+
+def _beam_reaches(
+    percept: Percept, ranges: np.ndarray, bearing: np.ndarray, dist: np.ndarray
+) -> np.ndarray:
     # The beam nearest each bearing is not masked and reads at least ``dist`` (no return, +inf,
     # reads beyond anything; a dropout, 0 or NaN, reads nothing).
     angles = np.asarray(percept.angles)
     if not len(angles):
         return np.zeros(len(bearing), dtype=bool)
-    ranges = readable_ranges(percept)
     step = (angles[-1] - angles[0]) / max(len(angles) - 1, 1)
     i = np.clip(np.rint((bearing - angles[0]) / step), 0, len(angles) - 1).astype(int)
     return ranges[i] >= dist
@@ -101,6 +134,8 @@ def drive_to_mouth(
     line_turn_deg: float = 15.0,
     turn_rps: float = 0.6,
     slow_down: float = 0.6,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
     target = pico.mapper.room_target if pico.mapper is not None else None
@@ -129,7 +164,8 @@ def drive_to_mouth(
     else:
         candidates = np.arange(target.reached + 1, last)  # up to the point before the mouth
         near = candidates[d[candidates] <= look_m]
-        seen = near[visible(p, track[near], clearance_m)] if near.size else near
+        view = (clearance_m, raw_window_deg, corner_margin_m)  # Safety's view of wall ends
+        seen = near[visible(p, track[near], *view)] if near.size else near
         # the aim only moves on (a point seen free stays the aim while PICO turns towards it)
         target.aim = max(target.aim, target.reached + 1, int(seen.max()) if seen.size else 0)
         j = min(target.aim, last - 1)
@@ -142,11 +178,13 @@ def drive_to_mouth(
 
 
 @library.action("trace_room")
-def trace_room(pico: Pico, sample_m: float = 0.25) -> None:
+def trace_room(pico: Pico, sample_m: float = 0.25, join_m: float = 0.3) -> None:
     """Every tick in a room: the map records where PICO drives (a point every ``sample_m``),
-    the room passage a replay drives again."""
+    the room passage a replay drives again; where two passages' tracks come within ``join_m``
+    of each other, a replay can switch from one to the other there."""
     if pico.mapper is not None and pico.percept is not None:
-        pico.mapper.trace((pico.percept.odometry.x, pico.percept.odometry.y), sample_m)
+        xy = (pico.percept.odometry.x, pico.percept.odometry.y)
+        pico.mapper.trace(xy, sample_m, join_m)
 
 
 @library.condition("room_shortcut")
