@@ -196,3 +196,34 @@ def test_two_room_tracks_that_meet_are_one_free_space_a_replay_switches_at() -> 
     (room,) = ReplayPlan([], graph=g.to_dict()).rooms
     assert room.track[0] == (0.0, 0.0) and room.track[-1] == (2.0, 0.1)
     assert max(y for _, y in room.track) < 0.2  # along y = 0, never round by y = 3
+
+
+def test_a_room_crossed_from_a_crossing_on_its_track_is_planned_from_that_crossing() -> None:
+    # A corner at (0, 2) (east and south open) that exploring passed on a room's track: the way
+    # drives north to it and crosses the room from there west to a mouth at (-3, 2). The plan
+    # takes the room at the corner (within near_m, or past it heading north); before, the room
+    # had no entry heading, PlannedRoom never fired there and the replay turned east at the
+    # corner, round a loop and back (EMC pick 2 s332986: 1.70 x).
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [N], "start": True},
+            {"xy": [0.0, 2.0], "open": [E, S]},
+            {"xy": [-3.0, 2.0], "open": [W], "room": 0, "out": W},
+        ],
+        "edges": [{"from": 0, "leaves": N, "to": 1, "enters": N, "length_m": 2.0}],
+        "room_passages": [
+            {
+                "from": 1,
+                "to": 2,
+                "length_m": 3.2,
+                "track": [[0.0, 2.0], [-1.0, 2.3], [-2.0, 2.2], [-3.0, 2.0]],
+            },
+        ],
+        "start_leaves": N,
+        "exit": {"from": 2, "leaves": W, "length_m": 0.5, "xy": [-3.5, 2.0]},
+    }
+    plan = ReplayPlan([], graph=data)
+    (room,) = plan.rooms
+    assert room.entry_xy == (0.0, 2.0) and room.entry_heading == N and room.out == W
+    assert plan.room_due((0.0, 1.0), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) is None  # not yet
+    assert plan.room_due((0.05, 1.8), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) == 0  # near it

@@ -833,9 +833,7 @@ class MapGraph:
                 known = self.passages.get(key)
                 if math.isinf(length) or (known is not None and length >= known.length_m - 1e-6):
                     continue
-                track = tuple(
-                    (float(x), float(y)) for x, y in (*first[: i + 1], *second[j:])
-                )
+                track = tuple((float(x), float(y)) for x, y in (*first[: i + 1], *second[j:]))
                 self.passages[key] = RoomPassage(start, end, track, length)
                 changed = True
         return changed

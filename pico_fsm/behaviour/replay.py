@@ -38,7 +38,8 @@ __all__ = ["ReplayError", "ReplayPlan", "ReplayStep", "RoomTarget"]
 class RoomTarget:
     """A room to cross, from where PICO comes in to the mouth it leaves by, along what exploring
     drove there (odometry): ``track`` from the mouth entered by (``entry_heading`` into the
-    room) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
+    room), a crossing exploring passed on the room's track (``entry_heading``: the way arrives
+    at it so) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
     its corridor leaves the room by (quarter turns). ``reached``: the track's last point PICO
     has come near, ``aim``: the one it makes for (``drive_to_mouth`` moves them on)."""
 
@@ -49,6 +50,7 @@ class RoomTarget:
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
     mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
+    follow_to: int = 0  # up to this track point, no corners cut (back from Safety)
 
     @property
     def entry_xy(self) -> XY:
@@ -496,6 +498,14 @@ def _way_stops(graph: MapGraph, way: Way) -> list[tuple[int, XY]]:
     return stops
 
 
+def _arrival(way: Way, node: int, then: int) -> int | None:
+    # The heading the way arrives at ``node`` by a corridor before it crosses a room to ``then``.
+    for hop, after in zip(way.hops, way.hops[1:], strict=False):
+        if hop.node == node and after.node == then and hop.leaves == ACROSS:
+            return None if hop.enters in (None, ACROSS) else hop.enters
+    return None
+
+
 def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
     """The rooms a way over the mapped graph crosses: from the node entered by to the mouth
     left by, with their positions and headings."""
@@ -511,6 +521,11 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         if len(track) < 2:
             continue
         entry = None if first.out is None else (first.out + 2) % 4
+        if entry is None and not first.start:
+            # a crossing passed on the room's track: the way arrives at it by a corridor, and
+            # the room is crossed from there (else the replay took it for a crossing the way
+            # does not turn at, and drove on round a loop: EMC pick 2 s332986, 1.70 x)
+            entry = _arrival(way, c.nodes[0], c.nodes[1])
         order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
         # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
         heading = c.out if last.out is None else last.out
