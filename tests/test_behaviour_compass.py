@@ -153,3 +153,22 @@ def test_mark_entry_stores_no_axis_when_pico_is_far_off_every_axis() -> None:
     assert pico.memory.entry_axis_rad is None
     a.mark_entry(pico, axis_within_deg=45.0)
     assert pico.memory.entry_axis_rad == pytest.approx(0.5 * math.pi)
+
+
+def test_exit_crossing_holds_the_axis_its_turn_ended_on_back_from_safety() -> None:
+    # The turn ended facing along x (0°); a Safety escape off a wall end then left PICO 50°
+    # right of it, nearer the axis at -90°: Exit Crossing turns back left to 0°, not on right
+    # down the other arm (and round back the way it came: EMC pick 1 s424599, replay 2.37 x).
+    walls = crossing_walls({"left", "right", "ahead"}, 1.2)
+    pico = Pico(percept=percept_at(walls, 0.3, 0.0, DEG(0.0)))
+    pico.memory.yaw_drift_rad = 0.0
+    a.mark_exit_axis(pico)  # Turning -> Exit Crossing
+    assert pico.memory.exit_axis_rad == pytest.approx(0.0)
+    pico.percept = percept_at(walls, 0.3, 0.0, DEG(-50.0))
+    pico.previous_state = "DriveSafe_Safety"
+    a.mark_exit_axis(pico)  # back from Safety: the same exit
+    assert pico.memory.exit_axis_rad == pytest.approx(0.0)
+    assert ctl.exit_crossing(pico).angular_z > 0.0  # back left, towards 0°
+    assert ctl.exit_crossing(pico, hold_exit_within_deg=45.0).angular_z < 0.0  # the nearest
+    pico.memory.exit_axis_rad = None
+    assert ctl.exit_crossing(pico).angular_z < 0.0

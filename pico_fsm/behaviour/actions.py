@@ -350,6 +350,17 @@ def forget_crossing_depth(pico: Pico) -> None:
     pico.memory.crossing_depth_m = None
 
 
+@library.action("mark_exit_axis")
+def mark_exit_axis(pico: Pico) -> None:
+    """Exit Crossing begins: the maze axis the turn ended on (drift-corrected yaw; None before
+    the heading reference), which Exit Crossing holds. Back from Safety (or a moment Blind)
+    it is the same crossing's exit: kept as it was."""
+    if pico.previous_state in ("DriveSafe_Safety", "Safety", "Blind"):
+        return
+    drift = pico.memory.yaw_drift_rad
+    pico.memory.exit_axis_rad = None if drift is None else axis_of(_odometry(pico)[1], drift)
+
+
 @library.action("enter_room")
 def enter_room(pico: Pico) -> None:
     """In a room: tell the Mapper (entered where Enter Crossing began: the room's mouth)."""

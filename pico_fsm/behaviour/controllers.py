@@ -328,14 +328,27 @@ def exit_crossing(
     foot_span_deg: float = 10.0,
     axis_guard_deg: float = 12.0,
     axis_gain: float = 2.0,
+    hold_exit_within_deg: float = 60.0,
 ) -> Twist:
     """Exit Crossing: drive straight out into the new path after the turn.
 
     Two front corner minima (near ±45°): centre between them. Else a wall minimum near −90° or
     +90°: keep it there (heading only: the new path's width is unknown). Else straight on. More
-    than ``axis_guard_deg`` off the maze axis (heading reference): back to it first.
+    than ``axis_guard_deg`` off the maze axis (heading reference): back to it first — the axis
+    the turn ended on (``mark_exit_axis``) while PICO is within ``hold_exit_within_deg`` of it
+    (a Safety escape turned it less than that), else the nearest.
     """
-    guarded = hold_axis(pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down)
+    axis = pico.memory.exit_axis_rad
+    p, drift = pico.percept, pico.memory.yaw_drift_rad
+    if axis is not None and (
+        p is None
+        or drift is None
+        or abs(error_to(p.odometry.yaw, drift, axis)) > math.radians(hold_exit_within_deg)
+    ):
+        axis = None
+    guarded = hold_axis(
+        pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down, axis
+    )
     if guarded is not None:
         return guarded
     minima = _minima(pico, max_distance_m)

@@ -45,6 +45,10 @@ class Memory:
     # the heading reference): Enter Crossing holds it, so a Safety escape that turned PICO more
     # than 45° does not make it enter (and record) the crossing facing another arm.
     entry_axis_rad: float | None = None
+    # The maze axis a turn (or a crossing gone straight through) ended on (``mark_exit_axis``):
+    # Exit Crossing holds it, back from Safety too (not the nearest axis the escape left PICO
+    # nearer to: it drove off down the wrong arm, or back).
+    exit_axis_rad: float | None = None
     # Room's wall track (``track_room``: a point every sample) and whether it closed on itself.
     room_track: list[tuple[float, float]] | None = None
     circling: bool = False
