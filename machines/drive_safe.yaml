@@ -128,6 +128,11 @@ states:
       slow_down: 0.5
       axis_guard_deg: 12.0
       axis_gain: 2.0
+      # ... the axis the turn ended on (mark_exit_axis), while within this of it: back from a
+      # Safety escape that left PICO nearer another axis, the nearest one sent it down the
+      # wrong arm and on back the way it came (EMC pick 1 s424599: replay 2.37 x)
+      hold_exit_within_deg: 60.0
+    on_enter: [mark_exit_axis]
 
   - name: Room
     description: >-
@@ -194,6 +199,10 @@ states:
       there (the mapped graph's room passage) with its corners cut where the laser shows free.
     drive: 1
     controller: drive_to_mouth
+    # back from Safety: the next along_m of the track as exploring drove it, no corner cut
+    # (cutting round a wall end again and again met Safety five times, then ShortcutFailed
+    # followed the room's wall all round: EMC pick 2 s298491, replay 1.33 x)
+    on_enter: [{name: follow_track_after_safety, params: {along_m: 1.5}}]
     params:
       speed_mps: 0.25
       approach_m: 0.6            # the track ends this far in front of the mouth, on its centre line
