@@ -227,3 +227,35 @@ def test_a_room_crossed_from_a_crossing_on_its_track_is_planned_from_that_crossi
     assert room.entry_xy == (0.0, 2.0) and room.entry_heading == N and room.out == W
     assert plan.room_due((0.0, 1.0), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) is None  # not yet
     assert plan.room_due((0.05, 1.8), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) == 0  # near it
+
+
+def test_a_room_on_a_straight_passage_of_the_way_is_crossed_straight_to_its_far_node() -> None:
+    # The way goes north from a crossing at (0, 2) to one at (0, 6) that exploring only saw
+    # down the opening (a seen edge), then east to the exit. Replaying, the passage crosses an
+    # open area exploring never entered: straight on across it to (0, 6), which the way then
+    # turns at — not lost there (the replay explored from it: EMC pick 1 s276891, 1.9-3.0 x).
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [N], "start": True},
+            {"xy": [0.0, 2.0], "open": [N, S]},
+            {"xy": [0.0, 6.0], "open": [E, S]},
+        ],
+        "edges": [
+            {"from": 0, "leaves": N, "to": 1, "enters": N, "length_m": 2.0},
+            {"from": 1, "leaves": N, "to": 2, "enters": N, "length_m": 4.0, "seen": True},
+        ],
+        "start_leaves": N,
+        "exit": {"from": 2, "leaves": E, "length_m": 1.0, "xy": [1.0, 6.0]},
+    }
+    plan = ReplayPlan([], graph=data)
+    plan.arrive([3, 0, 1, 0], (0.0, 2.0), math.pi / 2)
+    assert plan.choose() == "ahead"
+    plan.turned("ahead")
+    plan.enter_room((0.1, 3.0), heading_rad=math.pi / 2)  # an open area on the way north
+    assert not plan.lost
+    target = plan.room_target
+    assert target is not None and target.track == ((0.1, 3.0), (0.0, 6.0))
+    assert target.out == E and not target.mouth
+    off = ReplayPlan([], graph=data)
+    off.enter_room((0.1, 3.0), heading_rad=0.0)  # heading east: not along the way
+    assert off.lost and off.room_target is None

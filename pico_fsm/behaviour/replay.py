@@ -330,16 +330,44 @@ class ReplayPlan:
 
     def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
         """In a room: the way's next room entered within twice ``loop_tolerance_m`` of
-        ``entry_xy`` is crossed straight to its mouth; none: Drive Safe follows the wall."""
+        ``entry_xy`` is crossed straight to its mouth; on a straight passage of the way,
+        straight on across it to the passage's far node; else the plan is lost."""
         if self._room_target is not None:
             return  # still crossing it (back from Safety)
         xy = (float(entry_xy[0]), float(entry_xy[1]))
         unused = [None if i in self._rooms_used else r.entry_xy for i, r in enumerate(self.rooms)]
         found = find_revisit(xy, unused, 2.0 * self.loop_tolerance_m)
-        if found is None:
+        if found is not None:
+            self.cross_room(found.node_index)
+        elif not self._straight_on(xy, heading_rad):
             self.lose(f"a room at {_fmt(xy)} the way does not cross")
-            return
-        self.cross_room(found.node_index)
+
+    def _straight_on(self, xy: XY, heading_rad: float | None) -> bool:
+        # A room on a straight passage of the way (one exploring only saw, down an opening's
+        # view, through an open area it never entered): straight across it to the passage's
+        # far node, as a room's track ending at a crossing is driven (else lost in it, and the
+        # replay explored from there: EMC pick 1 s276891, 1.9-3.0 x).
+        if heading_rad is None or self.way is None or self._by_position is None:
+            return False
+        toward = next(((o, p) for o, p in self._stops if o > self._progress), None)
+        if toward is None or toward[0] >= len(self.way.hops):
+            return False
+        order, stop = toward
+        hop = self.way.hops[order]
+        heading = heading_index(heading_rad)
+        rel = (stop[0] - xy[0], stop[1] - xy[1])
+        c, s = math.cos(heading * 0.5 * math.pi), math.sin(heading * 0.5 * math.pi)
+        along, across = rel[0] * c + rel[1] * s, abs(-rel[0] * s + rel[1] * c)
+        if hop.enters != heading or along <= 0.0 or across > self.loop_tolerance_m:
+            return False
+        out = heading if hop.leaves == ACROSS else hop.leaves
+        self._room_target = RoomTarget((xy, stop), None, out, order=order, mouth=False)
+        self._progress = max(self._progress, order)
+        for i, p in enumerate(self._by_position):
+            if p.order == order:
+                self._used.add(i)  # its turn is made at the end of the way across
+        log.debug("replay: straight across the room at %s to %s", _fmt(xy), _fmt(stop))
+        return True
 
     def room_due(
         self,
