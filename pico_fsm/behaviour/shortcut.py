@@ -182,11 +182,12 @@ def drive_to_mouth(
 
 
 @library.action("follow_track_after_safety")
-def follow_track_after_safety(pico: Pico, along_m: float = 1.5) -> None:
+def follow_track_after_safety(pico: Pico, along_m: float = 0.0) -> None:
     """Back in ToMouth from Safety: the cut corner met a wall (a wall end the straight line
     passed too near as PICO turned round it). The next ``along_m`` of the track, from its point
     nearest PICO, are driven point by point as exploring drove them (it followed the wall at a
-    safe distance) before corners are cut again."""
+    safe distance) before corners are cut again (0: the next point only — the aim, which
+    only moves on, no longer stays on the point past the wall end it was making for)."""
     target = pico.mapper.room_target if pico.mapper is not None else None
     p = pico.percept
     if pico.previous_state != "DriveSafe_Safety" or target is None or p is None:
