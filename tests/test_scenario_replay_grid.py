@@ -96,7 +96,7 @@ def test_a_bad_character_in_the_replay_grid_points_into_it(tmp_path: Path, capsy
     [
         ("replay_crossing_walled_off", "decision_making.yaml:229 AtCrossing→AtCrossing"),
         ("replay_dead_end_on_the_way", "decision_making.yaml:234 TurnBack→TurnBack"),
-        ("replay_room_pillar_put_up", "drive_safe.yaml:412 ToMouth→Room"),
+        ("replay_room_pillar_put_up", "drive_safe.yaml:432 ToMouth→Room"),
         ("replay_room_pillar_put_up", "decision_making.yaml:239 DriveSafe_Room→DriveSafe_Room"),
     ],
 )

@@ -172,6 +172,7 @@ class ReplayPlan:
         self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
         self._lost = ""  # why the plan cannot be followed any more ("": it can)
+        self._straight: set[int] = set()  # hops a room on the passage to was crossed straight to
 
     @property
     def lost(self) -> str:
@@ -353,7 +354,9 @@ class ReplayPlan:
         if toward is None or toward[0] >= len(self.way.hops):
             return False
         order, stop = toward
-        hop = self.way.hops[order]
+        hop, before = self.way.hops[order], self.way.hops[order - 1]
+        if order in self._straight or before.leaves != hop.enters:
+            return False  # once per passage, and a corridor's (not after a room given up)
         heading = heading_index(heading_rad)
         rel = (stop[0] - xy[0], stop[1] - xy[1])
         c, s = math.cos(heading * 0.5 * math.pi), math.sin(heading * 0.5 * math.pi)
@@ -361,6 +364,7 @@ class ReplayPlan:
         if hop.enters != heading or along <= 0.0 or across > self.loop_tolerance_m:
             return False
         out = heading if hop.leaves == ACROSS else hop.leaves
+        self._straight.add(order)
         self._room_target = RoomTarget((xy, stop), None, out, order=order, mouth=False)
         self._progress = max(self._progress, order)
         for i, p in enumerate(self._by_position):
