@@ -175,3 +175,6 @@ def test_back_from_safety_to_mouth_drives_the_track_as_driven_before_it_cuts_cor
     pico.percept = wall_ahead_percept(2.0, Pose(0.0, 0.8, 0.0))  # at (0, 0.75): done
     drive_to_mouth(pico)
     assert target.reached == 3 and target.aim > 4  # cutting again, past (0.5, 1)
+    target.reached = len(track)  # ToMouth's own track has one point more: on the mouth's line
+    follow_track_after_safety(pico, along_m=0.6)  # nothing left to follow (it raised here)
+    assert target.reached == len(track)

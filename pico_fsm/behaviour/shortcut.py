@@ -194,6 +194,8 @@ def follow_track_after_safety(pico: Pico, along_m: float = 0.0) -> None:
         return
     track = np.asarray(target.track, dtype=float)
     rest = track[target.reached :]
+    if not len(rest):
+        return  # in front of the mouth already (ToMouth's track has the point before it too)
     near = target.reached + int(
         np.argmin(np.hypot(rest[:, 0] - p.odometry.x, rest[:, 1] - p.odometry.y))
     )
