@@ -159,3 +159,103 @@ def test_a_view_meeting_a_corridor_driven_across_it_splits_it_at_a_node_only_see
     assert due is not None and due[1] == "left"  # heading west, south is its left
     plan.take_turn(due[0])
     assert plan.turn_due((2.0, 4.0), -0.5 * math.pi, reach_m=0.25) is None  # done
+
+
+def test_two_room_tracks_that_meet_are_one_free_space_a_replay_switches_at() -> None:
+    # PICO spawns in a room at (0, 0), follows its wall east along y = 0 and round north to a
+    # mouth at (4, 3) whose corridor is a dead end; back in the room it follows the wall the
+    # other way round — north from (4, 3)'s side, west along y = 3, down x = 0 and east along
+    # y = 0.1 again — to a mouth at (2, 0.1) heading south, out to the exit. The way out is
+    # along the first track to where the second meets it at (2, 0) and down: 2 m, not the two
+    # whole tracks (7 m + 10 m) round the room.
+    def explore(join_m: float) -> MapGraph:
+        g = MapGraph((0.0, 0.0), start_heading=E)
+        g.enter_room((0.0, 0.0), E, start=True)
+        for x in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0):
+            g.trace((x, 0.0), join_m=join_m)
+        for y in (0.5, 1.0, 1.5, 2.0, 2.5):
+            g.trace((4.0, y), join_m=join_m)
+        dead = g.leave_room((4.0, 3.0), N)
+        g.dead_end()
+        g.enter_room((4.0, 3.0), S)
+        for xy in [(3.5, 3.0), (2.5, 3.0), (1.5, 3.0), (0.5, 3.0), (0.0, 2.5), (0.0, 1.5)]:
+            g.trace(xy, join_m=join_m)
+        for xy in [(0.0, 0.5), (0.5, 0.1), (1.0, 0.1), (1.5, 0.1)]:
+            g.trace(xy, join_m=join_m)
+        mouth = g.leave_room((2.0, 0.1), S)
+        assert dead != mouth
+        g.exit_at((2.0, -1.0))
+        return g
+
+    apart = explore(0.0)  # not joined: round both tracks
+    way = apart.shortest_way()
+    assert way is not None and way.length_m > 15.0
+    g = explore(0.3)
+    way = g.shortest_way()
+    assert way is not None and way.length_m == pytest.approx(2.0 + 0.1 + 1.1, abs=0.05)
+    (room,) = ReplayPlan([], graph=g.to_dict()).rooms
+    assert room.track[0] == (0.0, 0.0) and room.track[-1] == (2.0, 0.1)
+    assert max(y for _, y in room.track) < 0.2  # along y = 0, never round by y = 3
+
+
+def test_a_room_crossed_from_a_crossing_on_its_track_is_planned_from_that_crossing() -> None:
+    # A corner at (0, 2) (east and south open) that exploring passed on a room's track: the way
+    # drives north to it and crosses the room from there west to a mouth at (-3, 2). The plan
+    # takes the room at the corner (within near_m, or past it heading north); before, the room
+    # had no entry heading, PlannedRoom never fired there and the replay turned east at the
+    # corner, round a loop and back (EMC pick 2 s332986: 1.70 x).
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [N], "start": True},
+            {"xy": [0.0, 2.0], "open": [E, S]},
+            {"xy": [-3.0, 2.0], "open": [W], "room": 0, "out": W},
+        ],
+        "edges": [{"from": 0, "leaves": N, "to": 1, "enters": N, "length_m": 2.0}],
+        "room_passages": [
+            {
+                "from": 1,
+                "to": 2,
+                "length_m": 3.2,
+                "track": [[0.0, 2.0], [-1.0, 2.3], [-2.0, 2.2], [-3.0, 2.0]],
+            },
+        ],
+        "start_leaves": N,
+        "exit": {"from": 2, "leaves": W, "length_m": 0.5, "xy": [-3.5, 2.0]},
+    }
+    plan = ReplayPlan([], graph=data)
+    (room,) = plan.rooms
+    assert room.entry_xy == (0.0, 2.0) and room.entry_heading == N and room.out == W
+    assert plan.room_due((0.0, 1.0), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) is None  # not yet
+    assert plan.room_due((0.05, 1.8), math.pi / 2, 0.2, 1.2, 0.5, 45.0, 0.3) == 0  # near it
+
+
+def test_a_room_on_a_straight_passage_of_the_way_is_crossed_straight_to_its_far_node() -> None:
+    # The way goes north from a crossing at (0, 2) to one at (0, 6) that exploring only saw
+    # down the opening (a seen edge), then east to the exit. Replaying, the passage crosses an
+    # open area exploring never entered: straight on across it to (0, 6), which the way then
+    # turns at — not lost there (the replay explored from it: EMC pick 1 s276891, 1.9-3.0 x).
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [N], "start": True},
+            {"xy": [0.0, 2.0], "open": [N, S]},
+            {"xy": [0.0, 6.0], "open": [E, S]},
+        ],
+        "edges": [
+            {"from": 0, "leaves": N, "to": 1, "enters": N, "length_m": 2.0},
+            {"from": 1, "leaves": N, "to": 2, "enters": N, "length_m": 4.0, "seen": True},
+        ],
+        "start_leaves": N,
+        "exit": {"from": 2, "leaves": E, "length_m": 1.0, "xy": [1.0, 6.0]},
+    }
+    plan = ReplayPlan([], graph=data)
+    plan.arrive([3, 0, 1, 0], (0.0, 2.0), math.pi / 2)
+    assert plan.choose() == "ahead"
+    plan.turned("ahead")
+    plan.enter_room((0.1, 3.0), heading_rad=math.pi / 2)  # an open area on the way north
+    assert not plan.lost
+    target = plan.room_target
+    assert target is not None and target.track == ((0.1, 3.0), (0.0, 6.0))
+    assert target.out == E and not target.mouth
+    off = ReplayPlan([], graph=data)
+    off.enter_room((0.1, 3.0), heading_rad=0.0)  # heading east: not along the way
+    assert off.lost and off.room_target is None

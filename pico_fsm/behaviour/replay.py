@@ -38,7 +38,8 @@ __all__ = ["ReplayError", "ReplayPlan", "ReplayStep", "RoomTarget"]
 class RoomTarget:
     """A room to cross, from where PICO comes in to the mouth it leaves by, along what exploring
     drove there (odometry): ``track`` from the mouth entered by (``entry_heading`` into the
-    room) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
+    room), a crossing exploring passed on the room's track (``entry_heading``: the way arrives
+    at it so) or the spawn (``entry_heading`` None) to the mouth to make for, ``out`` the heading
     its corridor leaves the room by (quarter turns). ``reached``: the track's last point PICO
     has come near, ``aim``: the one it makes for (``drive_to_mouth`` moves them on)."""
 
@@ -49,6 +50,7 @@ class RoomTarget:
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
     mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
+    follow_to: int = 0  # up to this track point, no corners cut (back from Safety)
 
     @property
     def entry_xy(self) -> XY:
@@ -170,6 +172,7 @@ class ReplayPlan:
         self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
         self._lost = ""  # why the plan cannot be followed any more ("": it can)
+        self._straight: set[int] = set()  # hops a room on the passage to was crossed straight to
 
     @property
     def lost(self) -> str:
@@ -328,16 +331,47 @@ class ReplayPlan:
 
     def enter_room(self, entry_xy: XY, heading_rad: float | None = None) -> None:
         """In a room: the way's next room entered within twice ``loop_tolerance_m`` of
-        ``entry_xy`` is crossed straight to its mouth; none: Drive Safe follows the wall."""
+        ``entry_xy`` is crossed straight to its mouth; on a straight passage of the way,
+        straight on across it to the passage's far node; else the plan is lost."""
         if self._room_target is not None:
             return  # still crossing it (back from Safety)
         xy = (float(entry_xy[0]), float(entry_xy[1]))
         unused = [None if i in self._rooms_used else r.entry_xy for i, r in enumerate(self.rooms)]
         found = find_revisit(xy, unused, 2.0 * self.loop_tolerance_m)
-        if found is None:
+        if found is not None:
+            self.cross_room(found.node_index)
+        elif not self._straight_on(xy, heading_rad):
             self.lose(f"a room at {_fmt(xy)} the way does not cross")
-            return
-        self.cross_room(found.node_index)
+
+    def _straight_on(self, xy: XY, heading_rad: float | None) -> bool:
+        # A room on a straight passage of the way (one exploring only saw, down an opening's
+        # view, through an open area it never entered): straight across it to the passage's
+        # far node, as a room's track ending at a crossing is driven (else lost in it, and the
+        # replay explored from there: EMC pick 1 s276891, 1.9-3.0 x).
+        if heading_rad is None or self.way is None or self._by_position is None:
+            return False
+        toward = next(((o, p) for o, p in self._stops if o > self._progress), None)
+        if toward is None or toward[0] >= len(self.way.hops):
+            return False
+        order, stop = toward
+        hop, before = self.way.hops[order], self.way.hops[order - 1]
+        if order in self._straight or before.leaves != hop.enters:
+            return False  # once per passage, and a corridor's (not after a room given up)
+        heading = heading_index(heading_rad)
+        rel = (stop[0] - xy[0], stop[1] - xy[1])
+        c, s = math.cos(heading * 0.5 * math.pi), math.sin(heading * 0.5 * math.pi)
+        along, across = rel[0] * c + rel[1] * s, abs(-rel[0] * s + rel[1] * c)
+        if hop.enters != heading or along <= 0.0 or across > self.loop_tolerance_m:
+            return False
+        out = heading if hop.leaves == ACROSS else hop.leaves
+        self._straight.add(order)
+        self._room_target = RoomTarget((xy, stop), None, out, order=order, mouth=False)
+        self._progress = max(self._progress, order)
+        for i, p in enumerate(self._by_position):
+            if p.order == order:
+                self._used.add(i)  # its turn is made at the end of the way across
+        log.debug("replay: straight across the room at %s to %s", _fmt(xy), _fmt(stop))
+        return True
 
     def room_due(
         self,
@@ -383,7 +417,7 @@ class ReplayPlan:
         """Out of the room (or the crossing given up): no mouth to make for any more."""
         self._room_target = None
 
-    def trace(self, xy: XY, sample_m: float = 0.25) -> None:
+    def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """A replay records no room passages."""
 
     def at_dead_mouth(
@@ -496,6 +530,14 @@ def _way_stops(graph: MapGraph, way: Way) -> list[tuple[int, XY]]:
     return stops
 
 
+def _arrival(way: Way, node: int, then: int) -> int | None:
+    # The heading the way arrives at ``node`` by a corridor before it crosses a room to ``then``.
+    for hop, after in zip(way.hops, way.hops[1:], strict=False):
+        if hop.node == node and after.node == then and hop.leaves == ACROSS:
+            return None if hop.enters in (None, ACROSS) else hop.enters
+    return None
+
+
 def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
     """The rooms a way over the mapped graph crosses: from the node entered by to the mouth
     left by, with their positions and headings."""
@@ -511,6 +553,11 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         if len(track) < 2:
             continue
         entry = None if first.out is None else (first.out + 2) % 4
+        if entry is None and not first.start:
+            # a crossing passed on the room's track: the way arrives at it by a corridor, and
+            # the room is crossed from there (else the replay took it for a crossing the way
+            # does not turn at, and drove on round a loop: EMC pick 2 s332986, 1.70 x)
+            entry = _arrival(way, c.nodes[0], c.nodes[1])
         order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
         # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
         heading = c.out if last.out is None else last.out
