@@ -199,12 +199,6 @@ states:
       there (the mapped graph's room passage) with its corners cut where the laser shows free.
     drive: 1
     controller: drive_to_mouth
-    # back from Safety: aim again from the track's point nearest PICO, the next along_m of the
-    # track as exploring drove it (0: its next point only), no corner cut (cutting round a wall
-    # end again and again met Safety five times, then ShortcutFailed followed the room's wall
-    # all round: EMC pick 2 s298491, replay 1.33 x; 1.20 with 0 or 1.5 m, but 1.5 m left
-    # pick 2 s260159 s1's replay lost, not out; 0.75 m: 1.83 there, 0: 1.13)
-    on_enter: [{name: follow_track_after_safety, params: {along_m: 0.0}}]
     params:
       speed_mps: 0.25
       approach_m: 0.6            # the track ends this far in front of the mouth, on its centre line

@@ -12,7 +12,6 @@ from pico_fsm.behaviour.shortcut import (
     at_mouth,
     crossing_overdue,
     drive_to_mouth,
-    follow_track_after_safety,
     line_offsets,
     planned_room,
     start_shortcut,
@@ -154,27 +153,3 @@ def test_a_thin_wall_end_the_averaging_smears_blocks_the_line_in_safetys_view() 
     assert visible(p, point, 0.35).tolist() == [True]  # the averaged view only
     assert visible(p, point, 0.35, raw_window_deg=5.0, corner_margin_m=0.08).tolist() == [False]
     assert visible(p, point, 0.25, raw_window_deg=5.0, corner_margin_m=0.08).tolist() == [True]
-
-
-def test_back_from_safety_to_mouth_drives_the_track_as_driven_before_it_cuts_corners() -> None:
-    # The track goes round the wall 2 m ahead; PICO cut towards (2.5, 1) and met Safety. Back in
-    # ToMouth it makes for the track's next point from the one nearest it, not for the farthest
-    # free one, until along_m of the track is behind it; before Safety it cuts as ever.
-    track = ((0.0, 0.0), (0.0, 0.25), (0.0, 0.5), (0.0, 0.75), (0.5, 1.0), (2.5, 1.0), (4.0, 3.0))
-    target = RoomTarget(track, None, 1)
-    pico = Pico(percept=wall_ahead_percept(2.0), mapper=_plan_with(target))
-    cut = drive_to_mouth(pico)
-    assert target.aim == 5 and math.isclose(cut.angular_z, 2.0 * math.atan2(1.0, 2.5))
-    follow_track_after_safety(pico, along_m=0.6)  # not back from Safety: nothing
-    assert target.follow_to == 0
-    pico.previous_state = "DriveSafe_Safety"
-    follow_track_after_safety(pico, along_m=0.6)
-    assert target.reached == 0 and target.follow_to == 3  # 0.75 m of track, the first >= 0.6
-    twist = drive_to_mouth(pico)  # the next point, (0, 0.25): 90° left, turn on the spot
-    assert twist.linear_x == 0.0 and twist.angular_z > 0.0 and target.aim == 1
-    pico.percept = wall_ahead_percept(2.0, Pose(0.0, 0.8, 0.0))  # at (0, 0.75): done
-    drive_to_mouth(pico)
-    assert target.reached == 3 and target.aim > 4  # cutting again, past (0.5, 1)
-    target.reached = len(track)  # ToMouth's own track has one point more: on the mouth's line
-    follow_track_after_safety(pico, along_m=0.6)  # nothing left to follow (it raised here)
-    assert target.reached == len(track)

@@ -13,7 +13,7 @@ from pico_fsm import scenarios
 from pico_fsm.cli import main
 from pico_fsm.errors import InputError
 from pico_fsm.paths import SCENARIOS_DIR
-from pico_fsm.scenarios import Case, load_scenario, maze_for, replay_scenario
+from pico_fsm.scenarios import load_scenario, maze_for, replay_scenario
 
 GRID = """\
     o---o   o---o
@@ -94,10 +94,10 @@ def test_a_bad_character_in_the_replay_grid_points_into_it(tmp_path: Path, capsy
 @pytest.mark.parametrize(
     ("stem", "fired"),
     [
-        ("replay_crossing_walled_off", "decision_making.yaml:229 AtCrossing→AtCrossing"),
-        ("replay_dead_end_on_the_way", "decision_making.yaml:234 TurnBack→TurnBack"),
-        ("replay_room_pillar_put_up", "drive_safe.yaml:432 ToMouth→Room"),
-        ("replay_room_pillar_put_up", "decision_making.yaml:239 DriveSafe_Room→DriveSafe_Room"),
+        ("replay_crossing_walled_off", "decision_making.yaml AtCrossing→AtCrossing"),
+        ("replay_dead_end_on_the_way", "decision_making.yaml TurnBack→TurnBack"),
+        ("replay_room_pillar_put_up", "drive_safe.yaml ToMouth→Room"),
+        ("replay_room_pillar_put_up", "decision_making.yaml DriveSafe_Room→DriveSafe_Room"),
     ],
 )
 def test_the_changed_maze_scenarios_fire_the_fallbacks(
@@ -105,8 +105,14 @@ def test_the_changed_maze_scenarios_fire_the_fallbacks(
 ) -> None:
     request.applymarker(scenario_group(stem))
     request.getfixturevalue("shared_scenario_runs")
-    sc = load_scenario(SCENARIOS_DIR / f"{stem}.yaml")
-    result, _ = scenarios.run_case(Case(sc, sc.widths_m[0], sc.seeds[0]))
-    assert result.passed, result.failures
-    key = next(k for k in result.transitions_fired if k.endswith(fired.split(" ", 1)[1]))
-    assert key == fired and result.transitions_fired[key] >= 1
+    # over the file's cases (the runs test_scenario makes too, shared): each gets out, and the
+    # fallback fires in at least one of them
+    fired_in = {}
+    for case in scenarios.cases([load_scenario(SCENARIOS_DIR / f"{stem}.yaml")]):
+        result, _ = scenarios.run_case(case)
+        assert result.passed, (case, result.failures)
+        for k, n in result.transitions_fired.items():
+            fired_in[k] = fired_in.get(k, 0) + n
+    file, edge = fired.split(" ")  # coverage keys are "file:line source→dest"
+    here = [n for k, n in fired_in.items() if k.startswith(f"{file}:") and k.endswith(f" {edge}")]
+    assert sum(here) >= 1, fired_in

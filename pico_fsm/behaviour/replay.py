@@ -50,7 +50,6 @@ class RoomTarget:
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
     mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
-    follow_to: int = 0  # up to this track point, no corners cut (back from Safety)
 
     @property
     def entry_xy(self) -> XY:

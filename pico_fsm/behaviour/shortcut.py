@@ -161,10 +161,6 @@ def drive_to_mouth(
         cap = math.radians(max_heading_deg)
         want = out_axis - max(-cap, min(cap, math.atan(beta * across)))
         limit = math.radians(line_turn_deg)  # square to the corridor before going in
-    elif target.reached < target.follow_to:  # back from Safety: along the track as driven
-        target.aim = target.reached + 1
-        j = min(target.aim, last - 1)
-        want = math.atan2(track[j, 1] - xy[1], track[j, 0] - xy[0])
     else:
         candidates = np.arange(target.reached + 1, last)  # up to the point before the mouth
         near = candidates[d[candidates] <= look_m]
@@ -179,31 +175,6 @@ def drive_to_mouth(
         return Twist(angular_z=math.copysign(turn_rps, err))
     speed = speed_mps * (1.0 - slow_down * abs(err) / limit)
     return Twist(linear_x=speed, angular_z=max(-max_angular_rps, min(max_angular_rps, gain * err)))
-
-
-@library.action("follow_track_after_safety")
-def follow_track_after_safety(pico: Pico, along_m: float = 0.0) -> None:
-    """Back in ToMouth from Safety: the cut corner met a wall (a wall end the straight line
-    passed too near as PICO turned round it). The next ``along_m`` of the track, from its point
-    nearest PICO, are driven point by point as exploring drove them (it followed the wall at a
-    safe distance) before corners are cut again (0: the next point only — the aim, which
-    only moves on, no longer stays on the point past the wall end it was making for)."""
-    target = pico.mapper.room_target if pico.mapper is not None else None
-    p = pico.percept
-    if pico.previous_state != "DriveSafe_Safety" or target is None or p is None:
-        return
-    track = np.asarray(target.track, dtype=float)
-    rest = track[target.reached :]
-    if not len(rest):
-        return  # in front of the mouth already (ToMouth's track has the point before it too)
-    near = target.reached + int(
-        np.argmin(np.hypot(rest[:, 0] - p.odometry.x, rest[:, 1] - p.odometry.y))
-    )
-    steps = np.hypot(*np.diff(track[near:], axis=0).T)
-    more = int(np.searchsorted(np.cumsum(steps), along_m)) + 1 if steps.size else 0
-    target.reached = near
-    target.aim = near
-    target.follow_to = min(near + more, len(track) - 1)
 
 
 @library.action("trace_room")
