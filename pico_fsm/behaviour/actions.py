@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from pico_fsm.behaviour.compass import axis_of, error_to, sample_drift, update_drift
+from pico_fsm.behaviour.compass import axis_of, axis_within, sample_drift, update_drift
 from pico_fsm.behaviour.controllers import corridor_middle_xy, nearest_in, pair_between_walls
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
@@ -313,10 +313,9 @@ def mark_entry(
     pico.memory.entry_t = pico.t
     drift = pico.memory.yaw_drift_rad
     yaw = _odometry(pico)[1]
-    axis = None if drift is None else axis_of(yaw, drift)
-    if axis is not None and abs(error_to(yaw, drift or 0.0, axis)) > math.radians(axis_within_deg):
-        axis = None
-    pico.memory.entry_axis_rad = axis
+    pico.memory.entry_axis_rad = (
+        None if drift is None else axis_within(yaw, drift, axis_of(yaw, drift), axis_within_deg)
+    )
     pico.memory.crossing_depth_m = None
     width = pico.memory.corridor_width_m
     ahead = nearest_in(pico, -ahead_half_deg, ahead_half_deg)

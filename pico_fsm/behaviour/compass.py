@@ -51,3 +51,9 @@ def axis_of(yaw_rad: float, drift: float) -> float:
 def error_to(yaw_rad: float, drift: float, target_axis_rad: float) -> float:
     """How far PICO's drift-corrected heading is from ``target_axis_rad`` (rad, + left of it)."""
     return wrap_angle(yaw_rad - drift - target_axis_rad)
+
+
+def axis_within(yaw_rad: float, drift: float, axis_rad: float, within_deg: float) -> float | None:
+    """``axis_rad`` if PICO's heading is within ``within_deg`` of it, else None (turned that far
+    off, e.g. by a Safety escape, which axis is meant is not clear)."""
+    return None if abs(error_to(yaw_rad, drift, axis_rad)) > math.radians(within_deg) else axis_rad

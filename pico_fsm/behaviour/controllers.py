@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from pico_fsm.behaviour.compass import axis_error, axis_of, error_to
+from pico_fsm.behaviour.compass import axis_error, axis_of, axis_within, error_to
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     closest,
@@ -340,12 +340,12 @@ def exit_crossing(
     """
     axis = pico.memory.exit_axis_rad
     p, drift = pico.percept, pico.memory.yaw_drift_rad
-    if axis is not None and (
-        p is None
-        or drift is None
-        or abs(error_to(p.odometry.yaw, drift, axis)) > math.radians(hold_exit_within_deg)
-    ):
-        axis = None
+    if axis is not None:
+        axis = (
+            None
+            if p is None or drift is None
+            else axis_within(p.odometry.yaw, drift, axis, hold_exit_within_deg)
+        )
     guarded = hold_axis(
         pico, axis_guard_deg, axis_gain, speed_mps, max_angular_rps, slow_down, axis
     )

@@ -32,13 +32,32 @@ def wrap_angle(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
-def readable_ranges(percept: Percept) -> np.ndarray:
-    """The averaged ranges with what reads nothing as 0: beams masked as invalid, NaN
-    (no return, +inf, stays: it reads beyond anything)."""
-    ranges = np.nan_to_num(np.asarray(percept.ranges, dtype=float), nan=0.0, posinf=np.inf)
+def readable_ranges(percept: Percept, ranges: np.ndarray | None = None) -> np.ndarray:
+    """The averaged ranges (or ``ranges``, one per beam of ``percept``) with what reads nothing
+    as 0: beams masked as invalid, NaN (no return, +inf, stays: it reads beyond anything)."""
+    values = percept.ranges if ranges is None else ranges
+    out = np.nan_to_num(np.asarray(values, dtype=float), nan=0.0, posinf=np.inf)
     if percept.valid is not None and len(percept.valid) == len(percept.angles):
-        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
-    return ranges
+        out = np.where(np.asarray(percept.valid), out, 0.0)
+    return out
+
+
+def line_offsets(
+    xy: tuple[float, float], at: tuple[float, float], axis_rad: float
+) -> tuple[float, float]:
+    """(along, across) of ``xy`` on the line through ``at`` along ``axis_rad``: metres past
+    ``at`` (negative: before it), and left of the line."""
+    dx, dy = xy[0] - at[0], xy[1] - at[1]
+    c, s = math.cos(axis_rad), math.sin(axis_rad)
+    return dx * c + dy * s, -dx * s + dy * c
+
+
+def points_of(ranges: np.ndarray, angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Readable ranges (:func:`readable_ranges`) as points in PICO's frame: (along its heading,
+    to its left), m, of the finite positive ones."""
+    usable = np.isfinite(ranges) & (ranges > 0)
+    r, a = ranges[usable], np.asarray(angles)[usable]
+    return r * np.cos(a), r * np.sin(a)
 
 
 def scan_points(percept: Percept | None) -> tuple[np.ndarray, np.ndarray]:
@@ -48,10 +67,7 @@ def scan_points(percept: Percept | None) -> tuple[np.ndarray, np.ndarray]:
         return np.empty(0), np.empty(0)
     memo = _POINTS_MEMO
     if memo.percept is not percept or memo.points is None:
-        ranges = readable_ranges(percept)
-        usable = np.isfinite(ranges) & (ranges > 0)
-        r, a = ranges[usable], np.asarray(percept.angles)[usable]
-        x, y = r * np.cos(a), r * np.sin(a)
+        x, y = points_of(readable_ranges(percept), percept.angles)
         x.setflags(write=False)  # shared by every reader of this percept
         y.setflags(write=False)
         memo.percept, memo.points = percept, (x, y)

@@ -815,12 +815,12 @@ class MapGraph:
     def _join(self, p: RoomPassage, q: RoomPassage) -> bool:
         changed = False
         for start in (p.a, p.b):
+            first = np.array(p.from_(start), dtype=float)
+            along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(first, axis=0).T))))
             for end in (q.a, q.b):
                 if start == end:
                     continue
-                first = np.array(p.from_(start), dtype=float)
                 second = np.array(q.from_(q.a if end == q.b else q.b), dtype=float)  # to end
-                along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(first, axis=0).T))))
                 steps = np.hypot(*np.diff(second, axis=0).T)
                 rest = np.concatenate((np.cumsum(steps[::-1])[::-1], [0.0]))
                 gap = np.hypot(

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -244,12 +244,7 @@ class Mapper(RoomMapping):
             self._arrive_back(arrival)
             return
         self._returning = False
-        known = [
-            None
-            if n.room or (n.start and n.is_corridor()) or not self._could_close(i, arrival)
-            else n.position
-            for i, n in enumerate(self._nodes)
-        ]
+        known = self._closable(arrival, lambda i, n: n.start and n.is_corridor())
         closure = find_revisit(xy, known, self.loop_tolerance_m)
         if closure is not None:
             self._close_loop(closure)
@@ -449,12 +444,7 @@ class Mapper(RoomMapping):
         if math.dist(xy, top.position) <= self.return_tolerance_m:
             return False
         below = len(self._nodes) - 1
-        known = [
-            None
-            if i >= below or n.room or n.start or not self._could_close(i, arrival)
-            else n.position
-            for i, n in enumerate(self._nodes)
-        ]
+        known = self._closable(arrival, lambda i, n: i >= below or n.start)
         closure = find_revisit(xy, known, self.loop_tolerance_m)
         if closure is None:
             return False
@@ -501,6 +491,16 @@ class Mapper(RoomMapping):
         log.debug(
             "mapper: back at the explored crossing %s: turn back, map %s", node.position, self.nodes
         )
+
+    def _closable(
+        self, arrival: tuple[int, int, int, int], skip: Callable[[int, _Node], bool]
+    ) -> list[XY | None]:
+        # The positions of the path's nodes a loop can close into (None for the others): not
+        # rooms, not ``skip``-ped, and one of their openings matching what PICO sees.
+        return [
+            None if n.room or skip(i, n) or not self._could_close(i, arrival) else n.position
+            for i, n in enumerate(self._nodes)
+        ]
 
     def _could_close(self, index: int, arrival: tuple[int, int, int, int]) -> bool:
         # A loop closes into a known node only through one of its openings, and the openings

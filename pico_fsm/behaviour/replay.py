@@ -14,6 +14,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
+from pico_fsm.behaviour.geometry import line_offsets
 from pico_fsm.behaviour.loops import XY, LoopClosure, find_revisit
 from pico_fsm.behaviour.mapgraph import ACROSS, MapGraph, Way
 from pico_fsm.behaviour.mapping import (
@@ -357,10 +358,8 @@ class ReplayPlan:
         if order in self._straight or before.leaves != hop.enters:
             return False  # once per passage, and a corridor's (not after a room given up)
         heading = heading_index(heading_rad)
-        rel = (stop[0] - xy[0], stop[1] - xy[1])
-        c, s = math.cos(heading * 0.5 * math.pi), math.sin(heading * 0.5 * math.pi)
-        along, across = rel[0] * c + rel[1] * s, abs(-rel[0] * s + rel[1] * c)
-        if hop.enters != heading or along <= 0.0 or across > self.loop_tolerance_m:
+        along, across = line_offsets(stop, xy, heading * (0.5 * math.pi))  # the stop from PICO
+        if hop.enters != heading or along <= 0.0 or abs(across) > self.loop_tolerance_m:
             return False
         out = heading if hop.leaves == ACROSS else hop.leaves
         self._straight.add(order)

@@ -27,12 +27,13 @@ import math
 import numpy as np
 
 from pico_fsm.behaviour.geometry import (
+    line_offsets,
     percept_safety_ranges,
+    points_of,
     readable_ranges,
     scan_points,
     wrap_angle,
 )
-from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayPlan
@@ -46,14 +47,6 @@ def _axis(heading: int, pico: Pico) -> float:
     """The odometry yaw of maze axis ``heading`` (quarter turns), drift-corrected."""
     drift = pico.memory.yaw_drift_rad or 0.0
     return heading * QUARTER + drift
-
-
-def line_offsets(xy: XY, mouth: XY, axis_rad: float) -> tuple[float, float]:
-    """(along, across) of ``xy`` on the line through ``mouth`` along ``axis_rad``: metres past
-    the mouth (negative: before it), and left of the line."""
-    dx, dy = xy[0] - mouth[0], xy[1] - mouth[1]
-    c, s = math.cos(axis_rad), math.sin(axis_rad)
-    return dx * c + dy * s, -dx * s + dy * c
 
 
 def visible(
@@ -77,11 +70,7 @@ def visible(
     dist = np.hypot(fx, fy)
     angles = np.asarray(percept.angles)
     ranges = _view_ranges(percept, raw_window_deg, corner_margin_m)
-    if raw_window_deg is None:
-        ox, oy = scan_points(percept)
-    else:
-        usable = np.isfinite(ranges) & (ranges > 0)
-        ox, oy = ranges[usable] * np.cos(angles[usable]), ranges[usable] * np.sin(angles[usable])
+    ox, oy = scan_points(percept) if raw_window_deg is None else points_of(ranges, angles)
     ux, uy = fx / np.maximum(dist, 1e-9), fy / np.maximum(dist, 1e-9)
     along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
     across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
@@ -98,11 +87,7 @@ def _view_ranges(
     # The averaged ranges as readable_ranges gives them, or Safety's (see ``visible``).
     if raw_window_deg is None or percept.raw is None:
         return readable_ranges(percept)
-    ranges = percept_safety_ranges(percept, raw_window_deg, corner_margin_m)
-    ranges = np.nan_to_num(np.asarray(ranges, dtype=float), nan=0.0, posinf=np.inf)
-    if percept.valid is not None and len(percept.valid) == len(percept.angles):
-        ranges = np.where(np.asarray(percept.valid), ranges, 0.0)
-    return ranges
+    return readable_ranges(percept, percept_safety_ranges(percept, raw_window_deg, corner_margin_m))
 
 
 def _beam_reaches(
