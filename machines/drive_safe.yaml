@@ -351,7 +351,11 @@ transitions:
     conditions:
       - name: away_from_crossing
         params: {widths: 0.75}  # × the remembered corridor width from the last crossing centre
-    before: [mark_entry]
+    # The wall ahead seen from here is no crossing's depth: PICO is not at a corridor's end but
+    # somewhere in the short arm, perhaps at the next centre already (EMC pick 5 s652369: a
+    # loop of crossings 0.7 m apart; its half depth scaled the patterns to nothing, PICO drove
+    # into the wall ahead and took the crossing for a room). The corridor's width scales them.
+    before: [mark_entry, forget_crossing_depth]
 
   # No crossing centre where one should long have been: an open area (a room), or a crossing
   # too wide for the remembered width. Follow the wall instead.

@@ -83,3 +83,23 @@ def test_a_crossing_of_the_path_next_to_the_node_returned_to_is_not_taken_for_pa
     m.dead_end((0.0, 3.0))
     m.arrive([3, 0, 1, 1], (0.05, 0.1))  # at A (or B, drifted), arriving south
     assert m.choose() != "back" and len(m.nodes) == 4  # a node pushed, not a turn back
+
+
+def test_turning_back_at_a_deeper_crossing_happens_once_per_way_back() -> None:
+    # At a second deeper crossing of the path on the same way back, the way back did not lead
+    # through the node on top after all: no second turn (EMC pick 5 s807940 turned back and
+    # forth between two such crossings for 300 s).
+    m = Mapper("right_first", loop_tolerance_m=0.5, return_tolerance_m=0.5)
+    m.reset(start_xy=(0.0, -2.0))
+    m.arrive([3, 1, 1, 0], (0.0, 0.0))  # A, arriving north
+    m.turned("ahead")
+    m.arrive([3, 0, 1, 1], (0.0, 1.5))  # C
+    m.turned("ahead")
+    m.arrive([3, 0, 1, 1], (0.0, 4.0))  # B
+    m.turned("ahead")
+    m.dead_end((0.0, 6.0))  # back south to B ...
+    m.arrive([3, 1, 1, 0], (0.0, 1.5))  # ... at C instead: B passed unnoticed, turn back
+    assert m.choose() == "back"
+    m.turned("back")
+    m.arrive([3, 1, 1, 0], (0.05, 0.05))  # heading north at A's place: not a second turn
+    assert m.choose() != "back"

@@ -153,6 +153,8 @@ class Mapper(RoomMapping):
         self._returning = False  # driving back to the top node
         self._loop_uturn = False  # at a recognised crossing: must turn back
         self._uturn_node: _Node | None = None  # ... this one
+        # Returning, turned back at a deeper crossing (``_passed_on_the_way_back``) on this leg.
+        self._turned_at_deeper = False
         # Crossings popped with nothing left to explore: all beyond them led to dead ends.
         self._done: list[_Node] = []
         self._room_pass = ""  # returning to a room, at a crossing on the way: the way on
@@ -439,7 +441,10 @@ class Mapper(RoomMapping):
         # returning — else the crossing was taken for one missed on the way out, and everything
         # beyond it explored again while the node on top kept its unexplored openings.
         top = self._nodes[-1]
-        if top.room or top.position is None:
+        if top.room or top.position is None or self._turned_at_deeper:
+            # Once per way back: at a second deeper crossing the way back did not lead through
+            # the node on top after all (EMC pick 5 s807940 s0 turned back and forth between
+            # two such crossings for 300 s).
             return False
         if math.dist(xy, top.position) <= self.return_tolerance_m:
             return False
@@ -454,6 +459,7 @@ class Mapper(RoomMapping):
             # cell apart): taken for one missed on the way out, as before.
             return False
         self._loop_uturn, self._uturn_node = True, self._nodes[closure.node_index]
+        self._turned_at_deeper = True
         log.debug(
             "mapper: at node %d returning to the one on top, passed unnoticed: turn back",
             closure.node_index,
@@ -488,6 +494,7 @@ class Mapper(RoomMapping):
         else:
             top.cells[top.behind()] = DEAD_END
         self._loop_uturn, self._uturn_node = True, node
+        self._turned_at_deeper = False  # a new way back
         log.debug(
             "mapper: back at the explored crossing %s: turn back, map %s", node.position, self.nodes
         )
@@ -543,6 +550,7 @@ class Mapper(RoomMapping):
             )
         self.loops.append(closure)
         self._uturn_node = node
+        self._turned_at_deeper = False  # a new way back
         if node is top:  # back where it left: carry on from here as if returned
             node.frame = self._heading
             self._awaiting, self._choice = True, None
@@ -576,4 +584,4 @@ class Mapper(RoomMapping):
             self._returning = False
             log.debug("mapper: start corridor turned round, %s", top.code())
             return
-        self._returning = True
+        self._returning, self._turned_at_deeper = True, False
