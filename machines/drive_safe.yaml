@@ -56,6 +56,10 @@ defaults:
   # only where PICO drives near its middle, so the same mouth is met up to ~1 m apart.
   leave_room: &mouth {along_m: 1.2, angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
   at_dead_mouth: *mouth
+  # A room entered by a way none of its mouths was recorded at is a room on the path again
+  # when where PICO drove in it passes within track_tolerance_m of the entry (the wall track
+  # runs distance_m off the walls, across each mouth): its known mouths are dead ends from here.
+  enter_room: {track_tolerance_m: 0.5}
   away_from_crossing: {default_width_m: 1.0}
   crossing_unresolved: {default_width_m: 1.0}
   past_corridor_end: {default_width_m: 1.0}
@@ -146,7 +150,7 @@ states:
       distance_m: 0.4            # laser to the followed wall: the middle of a 0.8 m mouth
       beta: 2.0                  # 1/m: the seed's exponential decay towards that distance
       gain: 2.0                  # 1/s
-      speed_mps: 0.2
+      speed_mps: 0.3             # as Normal: at 0.2 rooms took most of 600 s (pick 6 s947982)
       max_angular_rps: 0.8
       max_heading_deg: 35.0
       slow_down: 0.6

@@ -168,3 +168,30 @@ def test_a_loop_closed_from_a_rooms_mouth_marks_that_mouth_4() -> None:
     m.enter_room((3.0, 3.0), heading_rad=DOWN)
     assert m.at_dead_mouth((3.0, 3.1), heading_rad=UP)
     assert m._nodes[1].cells[2] == DEAD_END  # the T's west branch (absolute: 2 = west)
+
+
+def test_a_room_entered_again_beside_its_track_is_known_by_its_dead_mouths() -> None:
+    # A room re-entered by a way none of its mouths was recorded at: where PICO drove in it
+    # (its track) passes the entry, so the new room node knows the old one's mouths, each a
+    # dead end from here (not explored again).
+    m = corridor_into_a_room()
+    m.track_tolerance_m = 0.5
+    for x in (2.0, 2.5, 3.0, 3.5, 4.0):
+        m.trace((x, 2.4))  # along the room's wall
+    m.leave_room((4.0, 3.0), heading_rad=UP)  # a mouth up: its corridor ...
+    m.arrive([3, 1, 0, 0], (4.0, 5.0), heading_rad=UP)  # ... to a corner
+    m.turned(m.choose())  # east, and round into the room again by another way
+    m.enter_room((3.0, 2.7), heading_rad=DOWN)  # beside the track, at no recorded mouth
+    room = m._nodes[-1]
+    assert room.room and len(m.loops) == 1
+    assert [mo.state for mo in room.mouths] == [CAME_FROM, DEAD_END, DEAD_END]
+    # ... without the track (tolerance 0: by mouths only) a room of its own, knowing nothing
+    m2 = corridor_into_a_room()
+    for x in (2.0, 2.5, 3.0, 3.5, 4.0):
+        m2.trace((x, 2.4))
+    m2.leave_room((4.0, 3.0), heading_rad=UP)
+    m2.arrive([3, 1, 0, 0], (4.0, 5.0), heading_rad=UP)
+    m2.turned(m2.choose())
+    m2.enter_room((3.0, 2.7), heading_rad=DOWN)
+    assert [mo.state for mo in m2._nodes[-1].mouths] == [CAME_FROM] and not m2.loops
+

@@ -361,14 +361,16 @@ def mark_exit_axis(pico: Pico) -> None:
 
 
 @library.action("enter_room")
-def enter_room(pico: Pico) -> None:
-    """In a room: tell the Mapper (entered where Enter Crossing began: the room's mouth)."""
+def enter_room(pico: Pico, track_tolerance_m: float = 0.5) -> None:
+    """In a room: tell the Mapper (entered where Enter Crossing began: the room's mouth). A room
+    on the path whose track passes within ``track_tolerance_m`` of the entry is that room."""
     if pico.previous_state == "Blind":
         return  # back after a moment of unusable laser view: the same room, not a new one
     mapper = pico.mapper
     if mapper is not None:
         entry = pico.memory.entry_xy
         xy, yaw = _odometry(pico)
+        mapper.track_tolerance_m = float(track_tolerance_m)  # the YAML's, not the default
         mapper.enter_room(entry if entry is not None else xy, heading_rad=yaw)
 
 

@@ -542,7 +542,7 @@ def follow_wall(
     distance_m: float = 0.4,
     beta: float = 2.0,
     gain: float = 2.0,
-    speed_mps: float = 0.2,
+    speed_mps: float = 0.3,
     max_angular_rps: float = 0.8,
     max_heading_deg: float = 35.0,
     slow_down: float = 0.6,

@@ -87,6 +87,7 @@ class _Node:
     start: bool = False
     room: bool = False  # an open area crossed along its wall (pico_fsm.behaviour.rooms)
     mouths: list[Mouth] = field(default_factory=list)  # a room's branches
+    track: list[XY] = field(default_factory=list)  # a room's: where PICO drove in it (odometry)
     current_mouth: int | None = None  # the one being explored
 
     def behind(self) -> int:
@@ -378,8 +379,14 @@ class Mapper(RoomMapping):
 
     def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room: the graph's room passage gets the point (tracks
-        ``join_m`` apart are joined: :meth:`MapGraph.trace`)."""
+        ``join_m`` apart are joined: :meth:`MapGraph.trace`); the room on top keeps it too, a
+        point every ``sample_m``, to be recognised by when entered again by another way."""
         self.graph.trace(xy, sample_m, join_m)
+        top = self._nodes[-1] if self._nodes else None
+        if top is not None and top.room:
+            point = (float(xy[0]), float(xy[1]))
+            if not top.track or math.dist(top.track[-1], point) >= sample_m:
+                top.track.append(point)
 
     @property
     def room_target(self) -> None:

@@ -114,6 +114,8 @@ class CrossingMap(Protocol):
         """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended),
         heading ``heading_rad``."""
 
+    track_tolerance_m: float  # a room's track this near a new entry: that room again, m
+
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of a room into the corridor at ``mouth_xy``, heading ``heading_rad``."""
 

@@ -136,6 +136,7 @@ class ReplayPlan:
         self.loop_tolerance_m = float(loop_tolerance_m)
         self.return_tolerance_m = 0.5  # CrossingMap's; a replay never returns
         self.mouth_along_m = 0.0  # CrossingMap's; a replay knows no dead mouths
+        self.track_tolerance_m = 0.0  # CrossingMap's; a replay recognises rooms by its plan
         if not (graph is None or isinstance(graph, Mapping | MapGraph)):
             raise ValueError(f"mapped_graph: expected a dict, got {type(graph).__name__}")
         self.graph = MapGraph.from_dict(graph) if isinstance(graph, Mapping) else graph

@@ -96,6 +96,9 @@ class RoomMapping:
     # A mouth met again is matched up to this far along its corridor (``mouth_distance``), m;
     # the room's callables set it from the YAML (``leave_room``, ``at_dead_mouth``).
     mouth_along_m: float = 0.0
+    # A room entered by a way none of its mouths was recorded at is that room again when its
+    # track (where PICO drove in it) passes this near the entry, m (0: by its mouths only).
+    track_tolerance_m: float = 0.0
 
     @property
     def returning_to_room(self) -> bool:
@@ -134,10 +137,17 @@ class RoomMapping:
         if self._returning:
             log.warning("mapper: entered a room at %s while returning to a crossing", entry)
             self._returning = False
-        self._recognise_room(entry, axis)
+        known = self._recognise_room(entry, axis)
         from pico_fsm.behaviour.mapper import _Node
 
-        room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=[Mouth(entry, CAME_FROM, axis)])
+        mouths = [Mouth(entry, CAME_FROM, axis)]
+        if known is not None:
+            # That room again (a loop through it), entered by a new way: a room of its own on
+            # top, but with every mouth the known one has, each a dead end from here — those
+            # led to dead ends, or back onto the path (explored when it is popped down to).
+            # Else each was explored again.
+            mouths += [Mouth(m.xy, DEAD_END, m.axis) for m in known.mouths]
+        room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=mouths)
         self._nodes.append(room)
         self._awaiting = False
         log.debug("mapper: room entered at %s", entry)
@@ -183,7 +193,7 @@ class RoomMapping:
             del room.mouths[i]
             room.current_mouth = None
 
-    def _recognise_room(self, entry: XY, axis: int | None = None) -> None:
+    def _recognise_room(self, entry: XY, axis: int | None = None) -> _Node | None:
         # A corridor that ends at a mouth of a room on the path: that room again (a loop).
         for index, node in enumerate(self._nodes):
             if not node.room:
@@ -195,4 +205,16 @@ class RoomMapping:
             d = math.dist(node.mouths[i].xy, entry)
             self.loops.append(LoopClosure(index, entry, d))
             log.debug("mapper: room %d entered again by mouth %d (a loop)", index, i)
-            return
+            return node
+        # ... or beside its track, by a way none of its mouths was recorded at.
+        if self.track_tolerance_m <= 0.0:
+            return None
+        for index, node in enumerate(self._nodes):
+            if not node.room or not node.track:
+                continue
+            d = min(math.dist(p, entry) for p in node.track)
+            if d <= self.track_tolerance_m:
+                self.loops.append(LoopClosure(index, entry, d))
+                log.debug("mapper: room %d entered again beside its track (a loop)", index)
+                return node
+        return None
