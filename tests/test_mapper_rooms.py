@@ -195,3 +195,15 @@ def test_a_room_entered_again_beside_its_track_is_known_by_its_dead_mouths() -> 
     m2.enter_room((3.0, 2.7), heading_rad=DOWN)
     assert [mo.state for mo in m2._nodes[-1].mouths] == [CAME_FROM] and not m2.loops
 
+
+def test_a_dead_mouth_is_met_anywhere_along_its_corridor_up_to_its_end() -> None:
+    # Following the wall into a mouth, the wall pair shows up only deep inside: the mouth whose
+    # corridor ended straight on is that one anywhere up to its dead end, not a new one.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 6.0), heading_rad=UP)  # 3 m on, straight
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    assert m.at_dead_mouth((4.1, 5.5), heading_rad=UP)  # 2.5 m in: the same mouth
+    assert not m.at_dead_mouth((4.1, 7.5), heading_rad=UP)  # beyond its end: not
+    assert not m.at_dead_mouth((5.0, 5.5), heading_rad=UP)  # another corridor beside it

@@ -333,7 +333,7 @@ class Mapper(RoomMapping):
             return
         self._heading = (self._heading + 2) % 4
         if self._nodes and self._nodes[-1].room:
-            self.room_branch_dead(self._nodes[-1])
+            self.room_branch_dead(self._nodes[-1], position_xy)
         elif self._nodes:
             node = self._nodes[-1]
             node.cells[node.behind()] = DEAD_END

@@ -46,6 +46,7 @@ class Mouth:
     xy: XY
     state: int  # CAME_FROM, CURRENT or DEAD_END
     axis: int | None = None  # its corridor's axis: 0 along odometry's x, 1 along y; None unknown
+    end: XY | None = None  # where its corridor ended, when straight on from the mouth (a dead end)
 
 
 def mouth_distance(
@@ -57,11 +58,18 @@ def mouth_distance(
     axis counts in metres, the offset along it scaled by ``tolerance_m / along_m`` — where a
     corridor pair shows up in a mouth depends on how far off its middle PICO drives (a wide
     corridor's pair is only seen near its middle), so the same mouth is met up to ``along_m``
-    apart along its corridor, never far across it. Else the straight distance."""
+    apart along its corridor, never far across it. A mouth whose corridor ended straight on
+    (``end``) is met anywhere along it up to that dead end: PICO following the wall into it
+    sees the wall pair only deep inside. Else the straight distance."""
     dx, dy = xy[0] - mouth.xy[0], xy[1] - mouth.xy[1]
     if axis is None or mouth.axis != axis or along_m <= tolerance_m:
         return math.hypot(dx, dy)
     along, across = (abs(dx), abs(dy)) if axis == 0 else (abs(dy), abs(dx))
+    if mouth.end is not None:  # anywhere along its corridor up to the dead end is the mouth
+        depth = mouth.end[axis] - mouth.xy[axis]
+        into = xy[axis] - mouth.xy[axis]
+        if depth * into > 0.0:
+            along = max(0.0, abs(into) - abs(depth))
     if across > tolerance_m or along > along_m:
         return math.inf
     return math.hypot(across, along * tolerance_m / along_m)
@@ -146,7 +154,7 @@ class RoomMapping:
             # top, but with every mouth the known one has, each a dead end from here — those
             # led to dead ends, or back onto the path (explored when it is popped down to).
             # Else each was explored again.
-            mouths += [Mouth(m.xy, DEAD_END, m.axis) for m in known.mouths]
+            mouths += [Mouth(m.xy, DEAD_END, m.axis, m.end) for m in known.mouths]
         room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=mouths)
         self._nodes.append(room)
         self._awaiting = False
@@ -176,10 +184,13 @@ class RoomMapping:
         top.position = top.mouths[i].xy  # returning: the node to come back to is this mouth
         log.debug("mapper: room left by mouth %d at %s", i, xy)
 
-    def room_branch_dead(self, node: _Node) -> None:
-        """The mouth being explored led to dead ends only (called for a room on top)."""
+    def room_branch_dead(self, node: _Node, end_xy: XY | None = None) -> None:
+        """The mouth being explored led to dead ends only (called for a room on top); its
+        corridor ended at ``end_xy`` straight on from it, if given."""
         if node.current_mouth is not None:
             node.mouths[node.current_mouth].state = DEAD_END
+            if end_xy is not None:
+                node.mouths[node.current_mouth].end = (float(end_xy[0]), float(end_xy[1]))
             node.current_mouth = None
         self._returning = True
 
