@@ -350,3 +350,12 @@ def test_every_tunable_of_the_bundled_machines_is_in_yaml() -> None:
         if k not in c.params
     )
     assert left == []
+
+
+def test_exit_crossing_hands_over_to_enter_crossing_without_a_crossing_depth() -> None:
+    # From a short arm (perhaps at the next centre already) the wall ahead is no crossing's
+    # depth: the half crossing it measured scaled the patterns to nothing (EMC pick 5 s652369).
+    spec = Behaviour.load().spec
+    (t,) = [t for t in spec.transitions if t.name == "NextCrossing"]
+    names = [c.name for c in t.before]
+    assert names.index("forget_crossing_depth") > names.index("mark_entry")
