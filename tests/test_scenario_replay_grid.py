@@ -91,20 +91,26 @@ def test_a_bad_character_in_the_replay_grid_points_into_it(tmp_path: Path, capsy
     assert first.startswith(f"{p}:{line}:15: unexpected 'x' in a cell")
 
 
+def _fallback(stem: str, fired: str) -> object:
+    # The file's xdist group at collection (a marker applied while the test runs does not
+    # schedule it): on the worker that runs the file's test_scenario cases, whose runs it reads.
+    return pytest.param(stem, fired, marks=scenario_group(stem))
+
+
 @pytest.mark.parametrize(
     ("stem", "fired"),
     [
-        ("replay_crossing_walled_off", "decision_making.yaml AtCrossing→AtCrossing"),
-        ("replay_dead_end_on_the_way", "decision_making.yaml TurnBack→TurnBack"),
-        ("replay_room_pillar_put_up", "drive_safe.yaml ToMouth→Room"),
-        ("replay_room_pillar_put_up", "decision_making.yaml DriveSafe_Room→DriveSafe_Room"),
+        _fallback("replay_crossing_walled_off", "decision_making.yaml AtCrossing→AtCrossing"),
+        _fallback("replay_dead_end_on_the_way", "decision_making.yaml TurnBack→TurnBack"),
+        _fallback("replay_room_pillar_put_up", "drive_safe.yaml ToMouth→Room"),
+        _fallback(
+            "replay_room_pillar_put_up", "decision_making.yaml DriveSafe_Room→DriveSafe_Room"
+        ),
     ],
 )
 def test_the_changed_maze_scenarios_fire_the_fallbacks(
-    stem: str, fired: str, request: pytest.FixtureRequest
+    stem: str, fired: str, shared_scenario_runs: None
 ) -> None:
-    request.applymarker(scenario_group(stem))
-    request.getfixturevalue("shared_scenario_runs")
     # over the file's cases (the runs test_scenario makes too, shared): each gets out, and the
     # fallback fires in at least one of them
     fired_in = {}
