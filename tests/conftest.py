@@ -15,18 +15,22 @@ cases carry the same ``xdist_group`` (:func:`scenario_group`) so one worker runs
 cache is keyed by the scenario's full content, so an edited copy of a file is a new case.
 
 **Kernels compiled once.** On a fresh clone numba's on-disk cache is empty and every process
-that runs an episode would compile the laser's and perception's kernels (~5 s of CPU each).
-Under xdist the controller starts one short ``pico-fsm run`` in the background when the cache
-is empty; it compiles and caches them while the workers start and collect, so the workers
-load them instead of compiling them twice more.
+that runs an episode would compile the laser's, perception's and physics' kernels (~10 s of
+CPU). Under xdist the controller starts one short ``pico-fsm run`` in the background when the
+cache is empty; it compiles and caches them while the workers start and collect, and each
+worker waits for it after collecting (it touches a marker file when done, named in
+``PICO_FSM_WARMUP_MARKER``), so neither the workers nor the processes their tests start (a
+batch's pool, a Dask cluster, the CLI) compile them again.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -47,6 +51,15 @@ SHARED_SCENARIOS = (
 _RUNS: dict[tuple[Any, ...], tuple[Any, Any]] = {}
 _run_case = scenarios.run_case  # the real one
 _WARMUP = pytest.StashKey[tuple[subprocess.Popen, str]]()  # the background run, its --out
+_MARKER_ENV = "PICO_FSM_WARMUP_MARKER"  # the file the warm-up run touches when it is done
+_WARMUP_CODE = """import sys
+from pico_fsm.cli import main
+try:
+    main(sys.argv[2:])
+finally:
+    open(sys.argv[1], "w").close()
+"""
+_WARMUP_WAIT_S = 300.0  # a worker waits at most this long for the kernels
 
 
 def scenario_group(name: str) -> pytest.MarkDecorator:
@@ -80,17 +93,30 @@ def pytest_configure(config: pytest.Config) -> None:
     under_xdist = getattr(config.option, "dist", "no") != "no"
     if hasattr(config, "workerinput") or not under_xdist:
         return
+    os.environ.pop(_MARKER_ENV, None)
     package = ROOT / "pico_fsm"
     if not package.is_dir() or any(package.rglob("*.nbi")):
         return  # not a source tree, or the kernels are cached already
     out = tempfile.mkdtemp(prefix="pico-fsm-warmup-")
+    marker = str(Path(out) / "done")
     argv = ["run", str(MAZES_DIR / "corridor_left.yaml"), "--max-time", "0.1", "--out", out]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "pico_fsm", *argv],
+        [sys.executable, "-c", _WARMUP_CODE, marker, *argv],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     config.stash[_WARMUP] = (proc, out)
+    os.environ[_MARKER_ENV] = marker  # the workers, started after this, inherit it
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """A worker, collected, waits for the warm-up run's kernels (see the module doc)."""
+    marker = os.environ.get(_MARKER_ENV)
+    if not marker or not hasattr(session.config, "workerinput"):
+        return
+    deadline = time.monotonic() + _WARMUP_WAIT_S
+    while not os.path.exists(marker) and time.monotonic() < deadline:
+        time.sleep(0.05)
 
 
 def pytest_unconfigure(config: pytest.Config) -> None:
