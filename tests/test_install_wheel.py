@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -75,6 +76,8 @@ def test_wheel_install_runs_check_and_run_from_another_directory(tmp_path: Path)
     done = run(str(py), "-m", "pip", "install", "-q", "--no-deps", str(wheel), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
 
+    _copy_kernel_cache(ROOT / "pico_fsm", Path(site) / "pico_fsm")
+
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH",)}
@@ -91,3 +94,17 @@ def test_wheel_install_runs_check_and_run_from_another_directory(tmp_path: Path)
     summary = json.loads(done.stdout)
     assert summary["error"] is None and summary["sim_time_s"] >= 5.0
     assert summary["maze"] == "emc2013" and (elsewhere / "out" / "summary.json").is_file()
+
+
+def _copy_kernel_cache(source: Path, installed: Path) -> None:
+    """This tree's compiled numba kernels, beside the installed copies of their modules.
+
+    numba keys its cache by the source file's contents (not its path), so the installed wheel
+    loads them instead of compiling them again (~10 s of CPU); where none are cached yet (or
+    numba finds them stale) it compiles, as any fresh install does.
+    """
+    for cached in [*source.rglob("__pycache__/*.nbi"), *source.rglob("__pycache__/*.nbc")]:
+        target = installed / cached.relative_to(source)
+        if target.parent.parent.is_dir():  # the module's package was installed
+            target.parent.mkdir(exist_ok=True)
+            shutil.copy2(cached, target)
