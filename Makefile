@@ -16,8 +16,13 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/pico-fsm run
 
+# Bytecode is cached under .venv (not beside the sources) even where the environment sets
+# PYTHONDONTWRITEBYTECODE: the suite starts ~25 Python processes (xdist workers, CLI runs,
+# the wheel's build and venv, a Dask cluster), and each would otherwise compile pico_fsm (and
+# the workers the tests' rewritten asserts) anew: ~0.8 s of CPU for a `pico-fsm check`.
 test: $(STAMP)
-	$(BIN)/python -m pytest -n auto --dist loadgroup
+	PYTHONDONTWRITEBYTECODE= PYTHONPYCACHEPREFIX=$(CURDIR)/$(VENV)/pycache \
+	  $(BIN)/python -m pytest -n auto --dist loadgroup
 
 lint: $(STAMP)
 	$(BIN)/ruff check pico_fsm tests tools
