@@ -2,13 +2,12 @@
 
 Raw, smoothed and averaged ranges over index (the angle on the top axis); the ignored and masked
 beams shaded; each minimum a circle with a vertical line (as in the seed's GIFs), each maximum a
-triangle. ``save_perception_gif`` animates a sequence of results (PillowWriter, no ffmpeg).
+triangle. ``save_perception_gif`` animates a sequence of results (a streamed GIF, no ffmpeg).
 Drawn on bare ``Figure`` objects with the Agg canvas, so no GUI backend is touched.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -129,19 +128,15 @@ def save_perception_gif(
     fps: float = 20.0,
     dpi: int = 80,
 ) -> Path:
-    """Animate ``results`` (one frame each) into a GIF."""
-    from matplotlib.animation import PillowWriter
+    """Animate ``results`` (one frame each) into a GIF: the layout is drawn once and only the
+    moving lines are blitted per frame (the run's ``perception.gif`` writer), so a frame does not
+    pay a constrained-layout pass."""
+    from pico_fsm.viz.run_perception import PerceptionGif  # it draws with this module's axes
 
     if not results:
         raise ValueError("no frames to animate")
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig = Figure(figsize=(10, 4.5), layout="constrained")
-    FigureCanvasAgg(fig)
-    view = PerceptionAxes(fig.subplots(), results[0], y_limit(results, range_max))
-    writer = PillowWriter(fps=max(1, int(math.ceil(fps))))
-    with writer.saving(fig, str(out), dpi):
-        for k, result in enumerate(results):
-            view.update(result, titles[k] if titles else None)
-            writer.grab_frame()
-    return out
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    gif = PerceptionGif(path, fps=fps, dpi=dpi, y_max_m=y_limit(results, range_max))
+    for k, result in enumerate(results):
+        gif.add(result, titles[k] if titles else None)
+    return gif.close()
