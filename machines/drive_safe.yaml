@@ -198,6 +198,10 @@ states:
       Replaying: across the room to the mouth the way leaves it by, along what exploring drove
       there (the mapped graph's room passage) with its corners cut where the laser shows free.
     drive: 1
+    # A mouth whose corridor turns within within_m on the way (the passage to the next node at
+    # most slack_m longer than that L): make for the turn and leave the way after it (else
+    # ToMouth drove on out of the mouth into the wall the corridor turns at, and Safety).
+    on_enter: [{name: bend_mouth, params: {within_m: 0.5, slack_m: 0.5}}]
     controller: drive_to_mouth
     params:
       speed_mps: 0.25
@@ -219,6 +223,11 @@ states:
       # ShortcutFailed followed the wall round the room after all (replay 1.6-2.4 x).
       raw_window_deg: 5.0
       corner_margin_m: 0.08
+      # a later room of the way (a point of its track) seen free straight from here, within
+      # this: across to it, the way between cut off (0: never); such points outside the field
+      # of view less later_margin_deg are turned to first, once per room (on the spot)
+      later_look_m: 6.0
+      later_margin_deg: 15.0
 
   # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
   # crossing centre where choose_direction could read a sign: PICO looks round once it is in

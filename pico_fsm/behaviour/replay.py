@@ -51,6 +51,11 @@ class RoomTarget:
     aim: int = 0
     order: int = 0  # the hop of the way it leaves the room at
     mouth: bool = True  # False: the track ends at a crossing it passed (no corridor before it)
+    # A mouth whose corridor turns on the way: (where it turns, the heading after the turn, how
+    # far the mouth is from there, how much longer the passage to the next node is than that
+    # L-shape), for ``bend_mouth``; None: it leads straight on to the next node (or is none).
+    bend: tuple[XY, int, float, float] | None = None
+    looked: bool = False  # ToMouth has turned to see the way's later rooms from here
 
     @property
     def entry_xy(self) -> XY:
@@ -411,6 +416,57 @@ class ReplayPlan:
         self._progress = max(self._progress, self._room_target.order)
         log.debug("replay: across the room at %s to its mouth", self._room_target.entry_xy)
 
+    def later_points(self) -> list[tuple[int, int, XY]]:
+        """(room, track index, point) of the way's rooms after the one being crossed, not
+        crossed yet, in the way's order: what ``jump_to`` can cut across to (their first point,
+        the mouth entered by, and their mouth end not included)."""
+        target = self._room_target
+        if target is None:
+            return []
+        return [
+            (i, j, xy)
+            for i, room in enumerate(self.rooms)
+            if i not in self._rooms_used and room.order > target.order
+            for j, xy in enumerate(room.track[1:-1], start=1)
+        ]
+
+    def jump_to(self, room: int, point: int) -> None:
+        """Straight on from the room being crossed to point ``point`` of the way's later room
+        ``room`` (``later_points``), the way between cut off: what it passes is done."""
+        later = self.rooms[room]
+        assert self._by_position is not None
+        for i, r in enumerate(self.rooms):
+            if r.order <= later.order:
+                self._rooms_used.add(i)
+        for i, p in enumerate(self._by_position):
+            if p.order < later.order:
+                self._used.add(i)
+        self._progress = max(self._progress, later.order)
+        self._next = len(self._used)
+        self._room_target = replace(later, reached=point, aim=point)
+        log.debug(
+            "replay: across to %s, in the way's room at %s",
+            _fmt(later.track[point]),
+            _fmt(later.entry_xy),
+        )
+
+    def bend_mouth(self, within_m: float, slack_m: float) -> None:
+        """The room's mouth leads into a corridor that turns within ``within_m`` of it (the
+        passage to the next node at most ``slack_m`` longer than that L): make for where it
+        turns instead, and leave heading the way after the turn (else ToMouth drove on out of
+        the mouth into the wall the corridor turns at, Safety again and again, and its
+        shortcut given up: EMC pick 6 s275983, 2.0-2.4 x)."""
+        target = self._room_target
+        if target is None or target.bend is None:
+            return
+        corner, heading, to_corner, longer = target.bend
+        if to_corner <= within_m and longer <= slack_m:
+            track = (*target.track[:-1], corner)
+            self._room_target = replace(target, track=track, out=heading, mouth=False, bend=None)
+            log.debug("replay: the mouth's corridor turns at %s: make for there", _fmt(corner))
+        else:
+            self._room_target = replace(target, bend=None)
+
     def leave_room(self, mouth_xy: XY, heading_rad: float | None = None) -> None:
         """Out of the room (or the crossing given up): no mouth to make for any more."""
         self._room_target = None
@@ -559,7 +615,33 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         order = max(i for i, h in enumerate(way.hops) if h.node == c.nodes[-1])
         # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
         heading = c.out if last.out is None else last.out
+        bend = _bend(graph, way, order, heading) if last.out is not None else None
         out.append(
-            RoomTarget(tuple(track), entry, heading, order=order, mouth=last.out is not None)
+            RoomTarget(
+                tuple(track), entry, heading, order=order, mouth=last.out is not None, bend=bend
+            )
         )
     return out
+
+
+def _bend(graph: MapGraph, way: Way, order: int, out: int) -> tuple[XY, int, float, float] | None:
+    # The way leaves a room's mouth (hop ``order``) by a corridor heading ``out`` that it
+    # arrives at the next node by turned a quarter: where the two lines meet (RoomTarget.bend).
+    if order + 1 >= len(way.hops):
+        return None
+    mouth, after = graph.nodes[way.hops[order].node], way.hops[order + 1]
+    node = graph.nodes[after.node]
+    if after.enters is None or after.enters == ACROSS or (after.enters - out) % 2 == 0:
+        return None
+    if mouth.xy is None or node.xy is None:
+        return None
+    ends = {way.hops[order].node, after.node}
+    lengths = [e.length_m for e in graph.edges if {e.a, e.b} == ends and not e.via_room]
+    if not lengths:
+        return None
+    vertical = out % 2 == 1
+    corner = (mouth.xy[0], node.xy[1]) if vertical else (node.xy[0], mouth.xy[1])
+    to_corner, on = math.dist(mouth.xy, corner), math.dist(corner, node.xy)
+    if after.leaves != after.enters and on <= to_corner:
+        return None  # the next node is where it turns, and the way turns on there
+    return corner, after.enters, to_corner, min(lengths) - to_corner - on

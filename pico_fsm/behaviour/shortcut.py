@@ -121,10 +121,17 @@ def drive_to_mouth(
     slow_down: float = 0.6,
     raw_window_deg: float = 5.0,
     corner_margin_m: float = 0.08,
+    later_look_m: float = 6.0,
+    later_margin_deg: float = 15.0,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
-    target = pico.mapper.room_target if pico.mapper is not None else None
     p = pico.percept
+    if p is not None and isinstance(pico.mapper, ReplayPlan) and later_look_m > 0.0:
+        view = (clearance_m, raw_window_deg, corner_margin_m)
+        look = _cut_to_later_room(pico.mapper, p, later_look_m, later_margin_deg, view)
+        if look is not None:
+            return Twist(angular_z=math.copysign(turn_rps, look))
+    target = pico.mapper.room_target if pico.mapper is not None else None
     if target is None or p is None:
         return STOP
     xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
@@ -160,6 +167,43 @@ def drive_to_mouth(
         return Twist(angular_z=math.copysign(turn_rps, err))
     speed = speed_mps * (1.0 - slow_down * abs(err) / limit)
     return Twist(linear_x=speed, angular_z=max(-max_angular_rps, min(max_angular_rps, gain * err)))
+
+
+def _cut_to_later_room(
+    plan: ReplayPlan,
+    p: Percept,
+    look_m: float,
+    margin_deg: float,
+    view: tuple[float, float, float],
+) -> float | None:
+    # A point of a later room of the way that the laser shows free straight from here (within
+    # look_m; the start room of EMC pick 3 s842675 lies beside the room the way leaves the
+    # maze by, which exploring reached round a loop: 2.2 x): across to it, the way between cut.
+    # Such points behind PICO (outside its field of view less margin_deg) are turned to first,
+    # once per room crossed (on the spot: no way driven): the bearing to turn by, else None.
+    target, later = plan.room_target, plan.later_points()
+    if target is None or not later:
+        return None
+    points = np.array([xy for _, _, xy in later], dtype=float)
+    rel = points - np.array([p.odometry.x, p.odometry.y])
+    near = np.flatnonzero(np.hypot(rel[:, 0], rel[:, 1]) <= look_m)
+    if not near.size:
+        return None
+    seen = near[visible(p, points[near], *view)]
+    if seen.size:
+        room, point, _ = later[int(seen.max())]
+        plan.jump_to(room, point)
+        return None
+    if target.looked or not len(p.angles):
+        return None
+    bearing = np.arctan2(rel[near, 1], rel[near, 0]) - p.odometry.yaw
+    bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
+    half = min(-float(p.angles[0]), float(p.angles[-1])) - math.radians(margin_deg)
+    behind = np.flatnonzero(np.abs(bearing) > half)
+    if not behind.size:
+        target.looked = True  # all in view now: not seen free from here
+        return None
+    return float(bearing[behind.max()])
 
 
 @library.action("trace_room")
@@ -219,6 +263,15 @@ def start_shortcut(pico: Pico) -> None:
     """The replay begins crossing the room to its mouth now (``crossing_overdue`` counts from
     here, through any Safety or Blind on the way)."""
     pico.memory.shortcut_since_t = pico.t
+
+
+@library.action("bend_mouth")
+def bend_mouth(pico: Pico, within_m: float = 0.5, slack_m: float = 0.5) -> None:
+    """Into ToMouth: where the mouth's corridor turns within ``within_m`` of it on the way
+    (the passage to the next node at most ``slack_m`` longer than that L), make for where it
+    turns and leave the way it goes on from there (``ReplayPlan.bend_mouth``)."""
+    if isinstance(pico.mapper, ReplayPlan):
+        pico.mapper.bend_mouth(within_m, slack_m)
 
 
 @library.condition("crossing_overdue")
