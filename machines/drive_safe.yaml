@@ -268,6 +268,7 @@ states:
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
     drive: 1
+    on_enter: [count_shortcut_safety]  # a replay's way across a room interrupted (ShortcutFailed)
     controller: safety_escape
     params:
       speed_mps: 0.05
@@ -431,12 +432,12 @@ transitions:
       - {name: past_mouth, params: {past_m: 0.1, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
   # Not there in good time (a pillar in the way, odometry drifted, a wall the way ran into and
-  # Safety backed off from, again and again): along the wall after all.
+  # Safety backed off from, again and again: max_safety times): along the wall after all.
   - name: ShortcutFailed
     source: ToMouth
     dest: Room
     conditions:
-      - {name: crossing_overdue, params: {seconds: 60.0}}
+      - {name: crossing_overdue, params: {seconds: 60.0, max_safety: 4}}
     before: [leave_room, forget_room_track]
   # Signs in rooms (the states above). Looking round once per place (min_apart_m from the
   # last look), with the camera on; a sign in view in the room, or while looking, decides.

@@ -116,3 +116,23 @@ def test_the_changed_maze_scenarios_fire_the_fallbacks(
     file, edge = fired.split(" ")  # coverage keys are "file:line source→dest"
     here = [n for k, n in fired_in.items() if k.startswith(f"{file}:") and k.endswith(f" {edge}")]
     assert sum(here) >= 1, fired_in
+
+
+def test_a_shortcut_into_a_wall_put_up_gives_up_after_max_safety_interruptions(
+    request: pytest.FixtureRequest,
+) -> None:
+    # replay_room_pillar_put_up: ToMouth meets the new wall, Safety backs off, ToMouth again...
+    # ShortcutFailed gives up at crossing_overdue's max_safety (4) interruptions, not after
+    # ~8 of them at its 60 s (the shared runs of test_scenario, summed over the file's cases).
+    stem = "replay_room_pillar_put_up"
+    request.applymarker(scenario_group(stem))
+    request.getfixturevalue("shared_scenario_runs")
+    cases = scenarios.cases([load_scenario(SCENARIOS_DIR / f"{stem}.yaml")])
+    to_safety = 0
+    for case in cases:
+        result, _ = scenarios.run_case(case)
+        assert result.passed, (case, result.failures)
+        to_safety += sum(
+            n for k, n in result.transitions_fired.items() if k.endswith(" ToMouth→Safety")
+        )
+    assert 0 < to_safety <= 4 * len(cases)

@@ -58,6 +58,7 @@ class Memory:
     # When the replay began crossing a room to its mouth (``start_shortcut``), simulated s:
     # Safety interrupting ToMouth does not restart ShortcutFailed's clock.
     shortcut_since_t: float | None = None
+    shortcut_safety: int = 0  # ... and how often Safety has interrupted it since
     # Why the replay's plan could no longer be followed, once it could not (``explore_instead``:
     # an exploring Mapper took its place); "" while replaying on plan, or exploring.
     replay_lost: str = ""

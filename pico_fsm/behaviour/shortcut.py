@@ -261,8 +261,17 @@ def past_mouth(
 @library.action("start_shortcut")
 def start_shortcut(pico: Pico) -> None:
     """The replay begins crossing the room to its mouth now (``crossing_overdue`` counts from
-    here, through any Safety or Blind on the way)."""
+    here, through any Safety or Blind on the way, and Safety's interruptions from none)."""
     pico.memory.shortcut_since_t = pico.t
+    pico.memory.shortcut_safety = 0
+
+
+@library.action("count_shortcut_safety")
+def count_shortcut_safety(pico: Pico) -> None:
+    """Into Safety: one more interruption of the replay's way across a room, if it is on one
+    (``crossing_overdue``'s ``max_safety``)."""
+    if pico.mapper is not None and pico.mapper.room_target is not None:
+        pico.memory.shortcut_safety += 1
 
 
 @library.action("bend_mouth")
@@ -275,10 +284,13 @@ def bend_mouth(pico: Pico, within_m: float = 0.5, slack_m: float = 0.5) -> None:
 
 
 @library.condition("crossing_overdue")
-def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
+def crossing_overdue(pico: Pico, seconds: float = 60.0, max_safety: int = 4) -> bool:
     """Crossing the room (since ``start_shortcut``, else since ToMouth was entered) has taken
-    longer than ``seconds``: Safety's returns to ToMouth do not restart the clock, so a
-    shortcut that keeps meeting a wall still gives up."""
+    longer than ``seconds``, or Safety has interrupted it ``max_safety`` times (0: no limit):
+    Safety's returns to ToMouth do not restart the clock, so a shortcut that keeps meeting a
+    wall still gives up — and without waiting out the clock, backing off again and again."""
+    if max_safety > 0 and pico.memory.shortcut_safety >= max_safety:
+        return True
     since = pico.memory.shortcut_since_t
     return pico.t - (pico.state_entered_t if since is None else since) > seconds
 

@@ -1,0 +1,147 @@
+"""The replay's ways across rooms over a hand-made mapped graph: a mouth whose corridor turns at
+once (``bend_mouth``), a later room of the way cut across to (``drive_to_mouth``'s
+``later_look_m``), and a shortcut that keeps meeting Safety given up (``max_safety``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.behaviour.replay import ReplayPlan
+from pico_fsm.behaviour.shortcut import (
+    bend_mouth,
+    count_shortcut_safety,
+    crossing_overdue,
+    drive_to_mouth,
+    start_shortcut,
+)
+from pico_fsm.messages import Extrema, Percept, Pose
+
+ANGLES = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
+
+
+def open_percept(pose: Pose) -> Percept:
+    """Nothing within 5 m all round."""
+    return Percept(0.0, Extrema((), ()), np.full(ANGLES.size, 5.0), ANGLES, pose)
+
+
+def _node(xy: tuple[float, float], opened: list[int], **kw: Any) -> dict[str, Any]:
+    return {"xy": list(xy), "open": opened, **kw}
+
+
+def bent_mouth_graph(corridor_m: float) -> dict[str, Any]:
+    # A start room whose mouth (2, 0) leads south; the corridor turns west corridor_m further
+    # on, to a crossing 1 m along, which the way leaves west to the exit.
+    turn_y = -corridor_m
+    return {
+        "nodes": [
+            _node((0.0, 0.0), [0], start=True, room=0),
+            _node((2.0, 0.0), [3], room=0, out=3),
+            _node((1.0, turn_y), [0, 2]),
+        ],
+        "edges": [{"from": 1, "leaves": 3, "to": 2, "enters": 2, "length_m": corridor_m + 1.0}],
+        "room_passages": [
+            {"from": 0, "to": 1, "length_m": 2.0, "track": [[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]}
+        ],
+        "start_leaves": 0,
+        "exit": {"from": 2, "leaves": 2, "length_m": 1.0, "xy": [0.0, turn_y]},
+    }
+
+
+def test_a_mouth_whose_corridor_turns_at_once_is_made_for_where_it_turns() -> None:
+    plan = ReplayPlan([], graph=bent_mouth_graph(0.1))
+    plan.cross_room(0)
+    bend_mouth(Pico(mapper=plan), within_m=0.5, slack_m=0.5)
+    target = plan.room_target
+    assert target is not None
+    # the corner (2, -0.1), left heading west (2): ToMouth no longer drives on south, into
+    # the wall the corridor turns at (EMC pick 6 s275983: Safety again and again, 2.4 x)
+    assert target.xy == (2.0, -0.1) and target.out == 2 and not target.mouth
+    assert target.track[:-1] == ((0.0, 0.0), (1.0, 0.5))
+
+
+def test_a_mouth_whose_corridor_goes_on_is_made_for_as_before() -> None:
+    plan = ReplayPlan([], graph=bent_mouth_graph(2.0))
+    plan.cross_room(0)
+    bend_mouth(Pico(mapper=plan), within_m=0.5, slack_m=0.5)
+    target = plan.room_target
+    assert target is not None and target.xy == (2.0, 0.0) and target.out == 3 and target.mouth
+
+
+def two_rooms_graph() -> dict[str, Any]:
+    # A start room left by its mouth (0, -1) south, a corridor round a loop (three corners),
+    # and the room the way leaves the maze by, entered at (3, -1) heading north: its track
+    # passes (1, 1.5), 1.8 m from the spawn, on to its mouth (1, 3) north.
+    return {
+        "nodes": [
+            _node((0.0, 0.0), [3], start=True, room=0),
+            _node((0.0, -1.0), [3], room=0, out=3),
+            _node((0.0, -3.0), [1, 0]),
+            _node((3.0, -3.0), [2, 1]),
+            _node((3.0, -1.0), [3], room=1, out=3),
+            _node((1.0, 3.0), [1], room=1, out=1),
+        ],
+        "edges": [
+            {"from": 1, "leaves": 3, "to": 2, "enters": 3, "length_m": 2.0},
+            {"from": 2, "leaves": 0, "to": 3, "enters": 0, "length_m": 3.0},
+            {"from": 3, "leaves": 1, "to": 4, "enters": 1, "length_m": 2.0},
+        ],
+        "room_passages": [
+            {"from": 0, "to": 1, "length_m": 1.0, "track": [[0.0, 0.0], [0.0, -1.0]]},
+            {
+                "from": 4,
+                "to": 5,
+                "length_m": 5.0,
+                "track": [[3.0, -1.0], [2.0, 0.5], [1.0, 1.5], [1.0, 3.0]],
+            },
+        ],
+        "start_leaves": 3,
+        "exit": {"from": 5, "leaves": 1, "length_m": 1.0, "xy": [1.0, 4.0]},
+    }
+
+
+def test_a_later_room_of_the_way_seen_free_is_cut_across_to() -> None:
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    assert len(plan.rooms) == 2
+    plan.cross_room(0)
+    # facing north-east: room 1's track points (2, 0.5) and (1, 1.5) are in view and free
+    pico = Pico(percept=open_percept(Pose(0.0, 0.0, 0.8)), mapper=plan)
+    drive_to_mouth(pico, later_look_m=6.0)
+    target = plan.room_target
+    assert target is not None and target.xy == (1.0, 3.0) and target.reached == 2
+    assert plan._progress == 5 and plan.remaining == 0  # the loop's two corners are cut off
+    # later_look_m 0: along the start room's own track to its mouth, as before
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)
+    drive_to_mouth(Pico(percept=open_percept(Pose(0.0, 0.0, 0.8)), mapper=plan), later_look_m=0)
+    assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)
+
+
+def test_a_later_room_behind_pico_is_turned_to_on_the_spot_first() -> None:
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)
+    pico = Pico(percept=open_percept(Pose(0.0, 0.0, -2.4)), mapper=plan)  # facing away
+    twist = drive_to_mouth(pico, later_look_m=6.0, later_margin_deg=15.0)
+    assert twist.linear_x == 0.0 and twist.angular_z != 0.0
+    assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)
+
+
+def test_a_shortcut_gives_up_after_max_safety_interruptions() -> None:
+    from types import SimpleNamespace
+
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)
+    pico = Pico(mapper=plan)
+    pico.percept = SimpleNamespace(t=10.0)  # type: ignore[assignment]
+    start_shortcut(pico)
+    for _ in range(3):
+        count_shortcut_safety(pico)
+    assert not crossing_overdue(pico, seconds=60.0, max_safety=4)
+    count_shortcut_safety(pico)
+    assert crossing_overdue(pico, seconds=60.0, max_safety=4)
+    assert not crossing_overdue(pico, seconds=60.0, max_safety=0)  # 0: the clock only
+    start_shortcut(pico)  # a new room: counted from none again
+    assert not crossing_overdue(pico, seconds=60.0, max_safety=4)
