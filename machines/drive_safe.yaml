@@ -301,6 +301,17 @@ transitions:
         params:
           {past_m: 0.2, max_along_m: 1.2, max_off_m: 0.5, max_heading_deg: 45.0, near_m: 0.3}
     before: [take_planned_room, start_shortcut]  # the room planned_room found
+  # Replaying, on the way to the way's next room (no crossing to turn at before it): a point of
+  # what exploring drove in it seen free straight from here (within look_m, nothing nearer than
+  # clearance_m to the line, in Safety's view of wall ends): across to it now, not first to
+  # where exploring came into the room (a crossing on its track the way arrives at beyond).
+  - name: RoomInView
+    source: [Normal, EnterCrossing, ExitCrossing]
+    dest: ToMouth
+    conditions:
+      - name: room_in_view
+        params: {look_m: 6.0, clearance_m: 0.35, raw_window_deg: 5.0, corner_margin_m: 0.08}
+    before: [take_room_in_view, start_shortcut]  # the room and point room_in_view found
 
   # Spawned where there is no wall pair (the start room of a course maze): a room from the start.
   - name: StartInRoom

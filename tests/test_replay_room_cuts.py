@@ -16,7 +16,9 @@ from pico_fsm.behaviour.shortcut import (
     count_shortcut_safety,
     crossing_overdue,
     drive_to_mouth,
+    room_in_view,
     start_shortcut,
+    take_room_in_view,
 )
 from pico_fsm.messages import Extrema, Percept, Pose
 
@@ -24,8 +26,8 @@ ANGLES = np.linspace(-0.75 * math.pi, 0.75 * math.pi, 1081)
 
 
 def open_percept(pose: Pose) -> Percept:
-    """Nothing within 5 m all round."""
-    return Percept(0.0, Extrema((), ()), np.full(ANGLES.size, 5.0), ANGLES, pose)
+    """Nothing within 10 m all round."""
+    return Percept(0.0, Extrema((), ()), np.full(ANGLES.size, 10.0), ANGLES, pose)
 
 
 def _node(xy: tuple[float, float], opened: list[int], **kw: Any) -> dict[str, Any]:
@@ -145,3 +147,26 @@ def test_a_shortcut_gives_up_after_max_safety_interruptions() -> None:
     assert not crossing_overdue(pico, seconds=60.0, max_safety=0)  # 0: the clock only
     start_shortcut(pico)  # a new room: counted from none again
     assert not crossing_overdue(pico, seconds=60.0, max_safety=4)
+
+
+def test_the_ways_next_room_seen_free_from_its_corridor_is_crossed_from_there() -> None:
+    # two_rooms_graph's way, driven round its loop up to the last corner (3, -3): the next
+    # place it passes is room 1's entry (3, -1). Its track point (2, 0.5) is in view, north
+    # and free: across to it now (EMC pick 3 s943883 drove to where exploring entered the
+    # room, 2.3 m beyond, and back: 1.43 x).
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan._rooms_used.add(0)
+    plan._progress = 3
+    pico = Pico(percept=open_percept(Pose(3.0, -2.8, 0.5 * math.pi)), mapper=plan)
+    assert room_in_view(pico, look_m=6.0)
+    take_room_in_view(pico)
+    target = plan.room_target
+    assert target is not None and target.xy == (1.0, 3.0) and target.reached == 2
+    # not while a crossing to turn at comes first (the loop's corners), nor beyond look_m
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan._rooms_used.add(0)
+    plan._progress = 1
+    assert not room_in_view(Pico(percept=open_percept(Pose(0.0, -2.0, 0.0)), mapper=plan))
+    plan._progress = 3
+    far = Pico(percept=open_percept(Pose(3.0, -2.8, 0.5 * math.pi)), mapper=plan)
+    assert not room_in_view(far, look_m=1.0)

@@ -56,6 +56,7 @@ class RoomTarget:
     # L-shape), for ``bend_mouth``; None: it leads straight on to the next node (or is none).
     bend: tuple[XY, int, float, float] | None = None
     looked: bool = False  # ToMouth has turned to see the way's later rooms from here
+    first: int = 0  # the hop of the way it enters the room at
 
     @property
     def entry_xy(self) -> XY:
@@ -416,6 +417,27 @@ class ReplayPlan:
         self._progress = max(self._progress, self._room_target.order)
         log.debug("replay: across the room at %s to its mouth", self._room_target.entry_xy)
 
+    def room_ahead(self) -> list[tuple[int, int, XY]]:
+        """(room, track index, point) of the way's next room when the next place the way
+        passes is where it is entered (no crossing to turn at before it; not the start room),
+        and PICO is not crossing one: what ``cross_room_from`` can cut across to (its first
+        point, the node entered by, and its mouth end not included)."""
+        if self._room_target is not None:
+            return []
+        toward = next((o for o, _ in self._stops if o > self._progress), None)
+        for i, room in enumerate(self.rooms):
+            if i in self._rooms_used or room.first != toward or room.first == 0:
+                continue
+            return [(i, j, xy) for j, xy in enumerate(room.track[1:-1], start=1)]
+        return []
+
+    def cross_room_from(self, room: int, point: int) -> None:
+        """Cross the way's room ``room`` (``room_ahead``) now, straight to its point ``point``
+        and on along its track to its mouth."""
+        self.cross_room(room)
+        assert self._room_target is not None
+        self._room_target.reached = self._room_target.aim = point
+
     def later_points(self) -> list[tuple[int, int, XY]]:
         """(room, track index, point) of the way's rooms after the one being crossed, not
         crossed yet, in the way's order: what ``jump_to`` can cut across to (their first point,
@@ -616,9 +638,18 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
         heading = c.out if last.out is None else last.out
         bend = _bend(graph, way, order, heading) if last.out is not None else None
+        first = max(
+            i for i, h in enumerate(way.hops[:order]) if h.node == c.nodes[0] and h.leaves == ACROSS
+        )
         out.append(
             RoomTarget(
-                tuple(track), entry, heading, order=order, mouth=last.out is not None, bend=bend
+                tuple(track),
+                entry,
+                heading,
+                order=order,
+                mouth=last.out is not None,
+                bend=bend,
+                first=first,
             )
         )
     return out

@@ -34,6 +34,7 @@ from pico_fsm.behaviour.geometry import (
     scan_points,
     wrap_angle,
 )
+from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayPlan
@@ -184,17 +185,14 @@ def _cut_to_later_room(
     target, later = plan.room_target, plan.later_points()
     if target is None or not later:
         return None
+    k = _seen_free(p, later, look_m, view)
+    if k is not None:
+        plan.jump_to(later[k][0], later[k][1])
+        return None
     points = np.array([xy for _, _, xy in later], dtype=float)
     rel = points - np.array([p.odometry.x, p.odometry.y])
     near = np.flatnonzero(np.hypot(rel[:, 0], rel[:, 1]) <= look_m)
-    if not near.size:
-        return None
-    seen = near[visible(p, points[near], *view)]
-    if seen.size:
-        room, point, _ = later[int(seen.max())]
-        plan.jump_to(room, point)
-        return None
-    if target.looked or not len(p.angles):
+    if not near.size or target.looked or not len(p.angles):
         return None
     bearing = np.arctan2(rel[near, 1], rel[near, 0]) - p.odometry.yaw
     bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
@@ -204,6 +202,55 @@ def _cut_to_later_room(
         target.looked = True  # all in view now: not seen free from here
         return None
     return float(bearing[behind.max()])
+
+
+def _seen_free(
+    p: Percept, points: list[tuple[int, int, XY]], look_m: float, view: tuple[float, float, float]
+) -> int | None:
+    # The last of ``points`` (room, index, xy) within look_m that the laser shows free straight
+    # from PICO (``visible``), None: none.
+    if not points:
+        return None
+    xy = np.array([pt for _, _, pt in points], dtype=float)
+    near = np.flatnonzero(np.hypot(xy[:, 0] - p.odometry.x, xy[:, 1] - p.odometry.y) <= look_m)
+    if not near.size:
+        return None
+    seen = near[visible(p, xy[near], *view)]
+    return int(seen.max()) if seen.size else None
+
+
+@library.condition("room_in_view")
+def room_in_view(
+    pico: Pico,
+    look_m: float = 6.0,
+    clearance_m: float = 0.35,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
+) -> bool:
+    """Replaying, on the way to the way's next room (no crossing to turn at before it): a
+    point of what exploring drove in it, within ``look_m``, that the laser shows free straight
+    from here, nothing nearer than ``clearance_m`` to the line (in Safety's view of wall ends,
+    ``raw_window_deg`` / ``corner_margin_m``) — across to it now, not first to where exploring
+    came into the room (which may lie beyond: a crossing on the room's track the way arrives
+    at past it, EMC pick 3 s943883, 1.43 x)."""
+    p, plan = pico.percept, pico.mapper
+    if p is None or not isinstance(plan, ReplayPlan):
+        remember_found(pico, "room_in_view", None)
+        return False
+    ahead = plan.room_ahead()
+    k = _seen_free(p, ahead, look_m, (clearance_m, raw_window_deg, corner_margin_m))
+    found = None if k is None else (plan, ahead[k][0], ahead[k][1])
+    remember_found(pico, "room_in_view", found)
+    return found is not None
+
+
+@library.action("take_room_in_view")
+def take_room_in_view(pico: Pico) -> None:
+    """The room ``room_in_view`` found this tick: the plan crosses it, from the point seen."""
+    found = found_now(pico, "room_in_view")
+    if found is not None:
+        plan, room, point = found
+        plan.cross_room_from(room, point)
 
 
 @library.action("trace_room")
