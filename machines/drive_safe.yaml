@@ -228,6 +228,7 @@ states:
       # of view less later_margin_deg are turned to first, once per room (on the spot)
       later_look_m: 6.0
       later_margin_deg: 15.0
+      clearance_per_safety_m: 0.1  # clearance_m grows so much per Safety on the way across
 
   # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
   # crossing centre where choose_direction could read a sign: PICO looks round once it is in

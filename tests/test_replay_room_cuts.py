@@ -170,3 +170,33 @@ def test_the_ways_next_room_seen_free_from_its_corridor_is_crossed_from_there() 
     plan._progress = 3
     far = Pico(percept=open_percept(Pose(3.0, -2.8, 0.5 * math.pi)), mapper=plan)
     assert not room_in_view(far, look_m=1.0)
+
+
+def wall_ahead(x_m: float, pose: Pose) -> Percept:
+    """Open 10 m all round, but a wall 0.6 m wide straight ahead at ``x_m``."""
+    ranges = np.full(ANGLES.size, 10.0)
+    y = np.tan(ANGLES) * x_m
+    ahead = (np.abs(ANGLES) < 0.5 * math.pi) & (np.abs(y) <= 0.3)
+    ranges[ahead] = x_m / np.cos(ANGLES[ahead])
+    return Percept(0.0, Extrema((), ()), ranges, ANGLES, pose)
+
+
+def test_back_from_safety_to_mouth_aims_afresh() -> None:
+    # The aim only moves on while ToMouth turns towards it; but once Safety has interrupted the
+    # way (a cut that grazed a wall end), the aim is found again, with clearance_m widened by
+    # clearance_per_safety_m per interruption (EMC pick 2 s298491: Safety four times at one
+    # wall end, then ShortcutFailed, 1.33 x).
+    from pico_fsm.behaviour.replay import RoomTarget
+
+    track = ((0.0, 0.0), (1.0, 0.8), (3.0, 0.0), (4.0, 0.0), (5.0, 0.0))
+    plan = ReplayPlan([])
+    plan._room_target = RoomTarget(track, None, 0)
+    pico = Pico(percept=open_percept(Pose(0.0, 0.0, 0.0)), mapper=plan)
+    drive_to_mouth(pico, later_look_m=0.0)
+    assert plan._room_target.aim == 4  # the point in front of the mouth, all free
+    pico.percept = wall_ahead(2.0, Pose(0.0, 0.0, 0.0))  # now a wall hides it
+    straight = drive_to_mouth(pico, later_look_m=0.0)
+    assert straight.angular_z == 0.0  # the aim held: on towards it
+    pico.memory.shortcut_safety = 1  # Safety came between
+    twist = drive_to_mouth(pico, later_look_m=0.0, clearance_per_safety_m=0.1)
+    assert plan._room_target.aim == 1 and twist.angular_z > 0.0  # round the wall's end, left

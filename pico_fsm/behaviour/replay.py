@@ -57,6 +57,7 @@ class RoomTarget:
     bend: tuple[XY, int, float, float] | None = None
     looked: bool = False  # ToMouth has turned to see the way's later rooms from here
     first: int = 0  # the hop of the way it enters the room at
+    safeties: int = 0  # Safety interruptions ToMouth has taken into account (its aim reset)
 
     @property
     def entry_xy(self) -> XY:

@@ -124,9 +124,13 @@ def drive_to_mouth(
     corner_margin_m: float = 0.08,
     later_look_m: float = 6.0,
     later_margin_deg: float = 15.0,
+    clearance_per_safety_m: float = 0.1,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
     p = pico.percept
+    # every Safety on the way across widens the clearance: the cut that grazed a wall end is
+    # not driven again, and again (EMC pick 2 s298491: four times, then ShortcutFailed)
+    clearance_m += clearance_per_safety_m * pico.memory.shortcut_safety
     if p is not None and isinstance(pico.mapper, ReplayPlan) and later_look_m > 0.0:
         view = (clearance_m, raw_window_deg, corner_margin_m)
         look = _cut_to_later_room(pico.mapper, p, later_look_m, later_margin_deg, view)
@@ -135,6 +139,8 @@ def drive_to_mouth(
     target = pico.mapper.room_target if pico.mapper is not None else None
     if target is None or p is None:
         return STOP
+    if target.safeties != pico.memory.shortcut_safety:  # back from Safety: aim afresh
+        target.safeties, target.aim = pico.memory.shortcut_safety, target.reached
     xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
     out_axis = _axis(target.out, pico)
     mouth = target.xy
