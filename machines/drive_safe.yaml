@@ -229,6 +229,11 @@ states:
       later_look_m: 6.0
       later_margin_deg: 15.0
       clearance_per_safety_m: 0.1  # clearance_m grows so much per Safety on the way across
+      # ... or a crossing of the way after this room seen so, or a point of what exploring saw
+      # free from it down an opening (every ray_step_m, up to ray_margin_m short of the depth
+      # seen; ray_step_m 0: the crossings' views not used): there, then to the crossing
+      ray_step_m: 0.25
+      ray_margin_m: 0.3
 
   # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
   # crossing centre where choose_direction could read a sign: PICO looks round once it is in

@@ -126,7 +126,7 @@ def test_a_later_room_behind_pico_is_turned_to_on_the_spot_first() -> None:
     plan = ReplayPlan([], graph=two_rooms_graph())
     plan.cross_room(0)
     pico = Pico(percept=open_percept(Pose(0.0, 0.0, -2.4)), mapper=plan)  # facing away
-    twist = drive_to_mouth(pico, later_look_m=6.0, later_margin_deg=15.0)
+    twist = drive_to_mouth(pico, later_look_m=6.0, later_margin_deg=15.0, ray_step_m=0.0)
     assert twist.linear_x == 0.0 and twist.angular_z != 0.0
     assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)
 
@@ -200,3 +200,31 @@ def test_back_from_safety_to_mouth_aims_afresh() -> None:
     pico.memory.shortcut_safety = 1  # Safety came between
     twist = drive_to_mouth(pico, later_look_m=0.0, clearance_per_safety_m=0.1)
     assert plan._room_target.aim == 1 and twist.angular_z > 0.0  # round the wall's end, left
+
+
+def test_a_crossing_of_the_way_seen_down_its_opening_is_cut_across_to() -> None:
+    # two_rooms_graph with the loop's first corner (0, -3) having looked east into the dark:
+    # exploring saw 2.5 m free that way (EMC pick 5 s263237's start room opens onto a
+    # crossing's side that exploring only looked into: 1.38 x).
+    graph = two_rooms_graph()
+    graph["nodes"][2]["seen"] = {"0": 2.5}
+    plan = ReplayPlan([], graph=graph)
+    plan.cross_room(0)
+    rays = {xy: k for _, k, xy in plan.later_rays(0.5, 0.3)}
+    assert rays[(0.0, -3.0)] == 0 and rays[(1.0, -3.0)] == 2 and rays[(2.0, -3.0)] == 4
+    assert (2.5, -3.0) not in rays  # within ray_margin_m of the depth seen
+    # PICO at the start room's mouth facing south, room 1 out of reach (look_m 2.3), a wall
+    # 1.5 m ahead hiding the corner itself and the view's (0.5, -3); its (1, -3) free: there,
+    # then to the corner and on east
+    pico = Pico(percept=wall_ahead(1.5, Pose(0.0, -1.0, -0.5 * math.pi)), mapper=plan)
+    drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.5, ray_margin_m=0.3)
+    target = plan.room_target
+    assert target is not None and not target.mouth and target.out == 0
+    assert target.track[-2:] == ((1.0, -3.0), (0.0, -3.0)) and plan._progress == 2
+    assert plan.remaining == 1  # its turn is made at the end of the way across; (3, -3) next
+    # ray_step_m 0: the crossings and their views are not used
+    plan = ReplayPlan([], graph=graph)
+    plan.cross_room(0)
+    pico = Pico(percept=open_percept(Pose(0.0, -1.0, -1.0)), mapper=plan)
+    drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.0)
+    assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)

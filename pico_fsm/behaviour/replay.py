@@ -453,6 +453,50 @@ class ReplayPlan:
             for j, xy in enumerate(room.track[1:-1], start=1)
         ]
 
+    def later_rays(self, step_m: float, margin_m: float) -> list[tuple[int, int, XY]]:
+        """(positioned step, k, point) of the crossings of the way after the room being
+        crossed, not passed yet: each crossing (k 0), and every ``step_m`` along what exploring
+        saw free from it down each opening (k 1, 2, ...: up to ``margin_m`` short of the depth
+        seen), in the way's order — what ``jump_to_node`` can cut across to (straight there,
+        then along the view to the crossing: free, as exploring's laser showed it)."""
+        target = self._room_target
+        if target is None or self._by_position is None or self.graph is None or self.way is None:
+            return []
+        out: list[tuple[int, int, XY]] = []
+        for i, p in enumerate(self._by_position):
+            if i in self._used or p.order <= target.order or p.by_position:
+                continue
+            node = self.graph.nodes[self.way.hops[p.order].node]
+            out.append((i, 0, p.xy))
+            for d, depth in sorted(node.seen.items()):
+                c, s = math.cos(d * 0.5 * math.pi), math.sin(d * 0.5 * math.pi)
+                for k in range(1, int((depth - margin_m) / step_m) + 1):
+                    out.append((i, k, (p.xy[0] + k * step_m * c, p.xy[1] + k * step_m * s)))
+        return out
+
+    def step_order(self, step: int) -> int:
+        """The hop of the way positioned step ``step`` is at."""
+        assert self._by_position is not None
+        return self._by_position[step].order
+
+    def jump_to_node(self, step: int, point: XY, from_xy: XY) -> None:
+        """Straight on from the room being crossed to ``point`` (``later_rays``), then to the
+        crossing of positioned step ``step`` and on out of it the way the way leaves it; what
+        the way passes before it is done (its turn is made at the end of the way across)."""
+        assert self._by_position is not None
+        node = self._by_position[step]
+        for i, r in enumerate(self.rooms):
+            if r.order < node.order:
+                self._rooms_used.add(i)
+        for i, p in enumerate(self._by_position):
+            if p.order <= node.order:
+                self._used.add(i)
+        self._progress = max(self._progress, node.order)
+        self._next = len(self._used)
+        track = (from_xy, point, node.xy) if point != node.xy else (from_xy, node.xy)
+        self._room_target = RoomTarget(track, None, node.taken, order=node.order, mouth=False)
+        log.debug("replay: across to %s and on to the crossing at %s", _fmt(point), _fmt(node.xy))
+
     def jump_to(self, room: int, point: int) -> None:
         """Straight on from the room being crossed to point ``point`` of the way's later room
         ``room`` (``later_points``), the way between cut off: what it passes is done."""

@@ -125,6 +125,8 @@ def drive_to_mouth(
     later_look_m: float = 6.0,
     later_margin_deg: float = 15.0,
     clearance_per_safety_m: float = 0.1,
+    ray_step_m: float = 0.25,
+    ray_margin_m: float = 0.3,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
     p = pico.percept
@@ -133,7 +135,8 @@ def drive_to_mouth(
     clearance_m += clearance_per_safety_m * pico.memory.shortcut_safety
     if p is not None and isinstance(pico.mapper, ReplayPlan) and later_look_m > 0.0:
         view = (clearance_m, raw_window_deg, corner_margin_m)
-        look = _cut_to_later_room(pico.mapper, p, later_look_m, later_margin_deg, view)
+        ray = (ray_step_m, ray_margin_m)
+        look = _cut_to_later_room(pico.mapper, p, later_look_m, later_margin_deg, view, ray)
         if look is not None:
             return Twist(angular_z=math.copysign(turn_rps, look))
     target = pico.mapper.room_target if pico.mapper is not None else None
@@ -182,20 +185,35 @@ def _cut_to_later_room(
     look_m: float,
     margin_deg: float,
     view: tuple[float, float, float],
+    ray: tuple[float, float] = (0.0, 0.0),
 ) -> float | None:
     # A point of a later room of the way that the laser shows free straight from here (within
     # look_m; the start room of EMC pick 3 s842675 lies beside the room the way leaves the
     # maze by, which exploring reached round a loop: 2.2 x): across to it, the way between cut.
-    # Such points behind PICO (outside its field of view less margin_deg) are turned to first,
-    # once per room crossed (on the spot: no way driven): the bearing to turn by, else None.
+    # Or a crossing of the way after this room, or a point of what exploring saw free from it
+    # down an opening (``ray``: ReplayPlan.later_rays' step and margin; EMC pick 5 s263237's
+    # start room opens onto a crossing's side that exploring only looked into: 1.38 x), then
+    # to the crossing: whichever is farther along the way. Such points behind PICO (outside
+    # its field of view less margin_deg) are turned to first, once per room crossed (on the
+    # spot: no way driven): the bearing to turn by, else None.
     target, later = plan.room_target, plan.later_points()
-    if target is None or not later:
+    if target is None:
         return None
     k = _seen_free(p, later, look_m, view)
+    rays = plan.later_rays(*ray) if ray[0] > 0.0 else []
+    seen = _all_seen_free(p, rays, look_m, view)
+    # the crossing farthest along the way, by the point of its view nearest to it, or the
+    # later room's point, whichever is farther along the way
+    r = max(seen, key=lambda j: (rays[j][0], -rays[j][1]), default=None)
+    if r is not None and (k is None or plan.step_order(rays[r][0]) > plan.rooms[later[k][0]].order):
+        plan.jump_to_node(rays[r][0], rays[r][2], (p.odometry.x, p.odometry.y))
+        return None
     if k is not None:
         plan.jump_to(later[k][0], later[k][1])
         return None
-    points = np.array([xy for _, _, xy in later], dtype=float)
+    if not later and not rays:
+        return None
+    points = np.array([xy for _, _, xy in later] + [xy for _, _, xy in rays], dtype=float)
     rel = points - np.array([p.odometry.x, p.odometry.y])
     near = np.flatnonzero(np.hypot(rel[:, 0], rel[:, 1]) <= look_m)
     if not near.size or target.looked or not len(p.angles):
@@ -210,19 +228,26 @@ def _cut_to_later_room(
     return float(bearing[behind.max()])
 
 
+def _all_seen_free(
+    p: Percept, points: list[tuple[int, int, XY]], look_m: float, view: tuple[float, float, float]
+) -> list[int]:
+    # Which of ``points`` (a, b, xy) within look_m the laser shows free straight from PICO
+    # (``visible``), by index.
+    if not points:
+        return []
+    xy = np.array([pt for _, _, pt in points], dtype=float)
+    near = np.flatnonzero(np.hypot(xy[:, 0] - p.odometry.x, xy[:, 1] - p.odometry.y) <= look_m)
+    if not near.size:
+        return []
+    return [int(i) for i in near[visible(p, xy[near], *view)]]
+
+
 def _seen_free(
     p: Percept, points: list[tuple[int, int, XY]], look_m: float, view: tuple[float, float, float]
 ) -> int | None:
     # The last of ``points`` (room, index, xy) within look_m that the laser shows free straight
-    # from PICO (``visible``), None: none.
-    if not points:
-        return None
-    xy = np.array([pt for _, _, pt in points], dtype=float)
-    near = np.flatnonzero(np.hypot(xy[:, 0] - p.odometry.x, xy[:, 1] - p.odometry.y) <= look_m)
-    if not near.size:
-        return None
-    seen = near[visible(p, xy[near], *view)]
-    return int(seen.max()) if seen.size else None
+    # from PICO, None: none.
+    return max(_all_seen_free(p, points, look_m, view), default=None)
 
 
 @library.condition("room_in_view")
