@@ -14,6 +14,15 @@ and each mouth's corridor heading. On the replay the plan names the room's track
    onto it, ψ = −atan(β·e) (e the offset from the line), until ``at_mouth`` hands over to
    Normal.
 
+3. past the room: a point of a later room of the way, a crossing of the way or a point of what
+   exploring saw free from one down an opening (``later_look_m``, ``ray_step_m``), in view and
+   free, is cut across to, the way between done (turned to on the spot first, once, when it
+   lies behind: no way driven); the way's next room is crossed from where its track comes
+   into view (``room_in_view``, RoomInView), and a mouth whose corridor turns at once is made
+   for at the turn (``bend_mouth``);
+4. back from Safety the aim is found again, ``clearance_m`` widened per interruption, and
+   after ``max_safety`` of them ShortcutFailed follows the wall after all.
+
 A heading error over ``turn_above_deg`` (on the mouth's line: ``line_turn_deg``) is turned on
 the spot first. Headings are maze axes
 corrected by the heading reference (``pico_fsm.behaviour.compass``). Safety still guards: a
