@@ -228,7 +228,6 @@ states:
       # of view less later_margin_deg are turned to first, once per room (on the spot)
       later_look_m: 6.0
       later_margin_deg: 15.0
-      clearance_per_safety_m: 0.1  # clearance_m grows so much per Safety on the way across
       # ... or a crossing of the way after this room seen so, or a point of what exploring saw
       # free from it down an opening (every ray_step_m, up to ray_margin_m short of the depth
       # seen; ray_step_m 0: the crossings' views not used): there, then to the crossing

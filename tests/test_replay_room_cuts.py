@@ -183,9 +183,8 @@ def wall_ahead(x_m: float, pose: Pose) -> Percept:
 
 def test_back_from_safety_to_mouth_aims_afresh() -> None:
     # The aim only moves on while ToMouth turns towards it; but once Safety has interrupted the
-    # way (a cut that grazed a wall end), the aim is found again, with clearance_m widened by
-    # clearance_per_safety_m per interruption (EMC pick 2 s298491: Safety four times at one
-    # wall end, then ShortcutFailed, 1.33 x).
+    # way (a cut that grazed a wall end), the aim is found again (EMC pick 2 s298491: Safety
+    # four times at one wall end, then ShortcutFailed, 1.33 x).
     from pico_fsm.behaviour.replay import RoomTarget
 
     track = ((0.0, 0.0), (1.0, 0.8), (3.0, 0.0), (4.0, 0.0), (5.0, 0.0))
@@ -198,7 +197,7 @@ def test_back_from_safety_to_mouth_aims_afresh() -> None:
     straight = drive_to_mouth(pico, later_look_m=0.0)
     assert straight.angular_z == 0.0  # the aim held: on towards it
     pico.memory.shortcut_safety = 1  # Safety came between
-    twist = drive_to_mouth(pico, later_look_m=0.0, clearance_per_safety_m=0.1)
+    twist = drive_to_mouth(pico, later_look_m=0.0)
     assert plan._room_target.aim == 1 and twist.angular_z > 0.0  # round the wall's end, left
 
 

@@ -20,8 +20,8 @@ and each mouth's corridor heading. On the replay the plan names the room's track
    lies behind: no way driven); the way's next room is crossed from where its track comes
    into view (``room_in_view``, RoomInView), and a mouth whose corridor turns at once is made
    for at the turn (``bend_mouth``);
-4. back from Safety the aim is found again, ``clearance_m`` widened per interruption, and
-   after ``max_safety`` of them ShortcutFailed follows the wall after all.
+4. back from Safety the aim is found again, and after ``max_safety`` interruptions
+   ShortcutFailed follows the wall after all.
 
 A heading error over ``turn_above_deg`` (on the mouth's line: ``line_turn_deg``) is turned on
 the spot first. Headings are maze axes
@@ -133,15 +133,11 @@ def drive_to_mouth(
     corner_margin_m: float = 0.08,
     later_look_m: float = 6.0,
     later_margin_deg: float = 15.0,
-    clearance_per_safety_m: float = 0.1,
     ray_step_m: float = 0.25,
     ray_margin_m: float = 0.3,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
     p = pico.percept
-    # every Safety on the way across widens the clearance: the cut that grazed a wall end is
-    # not driven again, and again (EMC pick 2 s298491: four times, then ShortcutFailed)
-    clearance_m += clearance_per_safety_m * pico.memory.shortcut_safety
     if p is not None and isinstance(pico.mapper, ReplayPlan) and later_look_m > 0.0:
         view = (clearance_m, raw_window_deg, corner_margin_m)
         ray = (ray_step_m, ray_margin_m)
@@ -151,7 +147,10 @@ def drive_to_mouth(
     target = pico.mapper.room_target if pico.mapper is not None else None
     if target is None or p is None:
         return STOP
-    if target.safeties != pico.memory.shortcut_safety:  # back from Safety: aim afresh
+    # back from Safety: aim afresh (the aim only moves on while PICO turns towards it, and the
+    # point it held may be out of sight now: EMC pick 2 s298491 drove at it into Safety four
+    # times, then ShortcutFailed)
+    if target.safeties != pico.memory.shortcut_safety:
         target.safeties, target.aim = pico.memory.shortcut_safety, target.reached
     xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
     out_axis = _axis(target.out, pico)
