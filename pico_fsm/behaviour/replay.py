@@ -683,7 +683,7 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
         # A room's mouth, or a crossing exploring passed on the room's track: left the way goes.
         heading = c.out if last.out is None else last.out
         bend = _bend(graph, way, order, heading) if last.out is not None else None
-        first = max(
+        entered = max(
             i for i, h in enumerate(way.hops[:order]) if h.node == c.nodes[0] and h.leaves == ACROSS
         )
         out.append(
@@ -694,7 +694,7 @@ def _room_targets(graph: MapGraph, way: Way) -> list[RoomTarget]:
                 order=order,
                 mouth=last.out is not None,
                 bend=bend,
-                first=first,
+                first=entered,
             )
         )
     return out
