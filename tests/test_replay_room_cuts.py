@@ -201,28 +201,47 @@ def test_back_from_safety_to_mouth_aims_afresh() -> None:
     assert plan._room_target.aim == 1 and twist.angular_z > 0.0  # round the wall's end, left
 
 
+def straight_on_graph() -> dict[str, Any]:
+    # A start room left by its mouth (0, -1) south, down a corridor through a crossing (0, -3)
+    # that exploring looked east from (2.5 m free) and on south to a corner (0, -5), out east.
+    return {
+        "nodes": [
+            _node((0.0, 0.0), [3], start=True, room=0),
+            _node((0.0, -1.0), [3], room=0, out=3),
+            _node((0.0, -3.0), [1, 3, 0], seen={"0": 2.5}),
+            _node((0.0, -5.0), [1, 0]),
+        ],
+        "edges": [
+            {"from": 1, "leaves": 3, "to": 2, "enters": 3, "length_m": 2.0},
+            {"from": 2, "leaves": 3, "to": 3, "enters": 3, "length_m": 2.0},
+        ],
+        "room_passages": [
+            {"from": 0, "to": 1, "length_m": 1.0, "track": [[0.0, 0.0], [0.0, -1.0]]}
+        ],
+        "start_leaves": 3,
+        "exit": {"from": 3, "leaves": 0, "length_m": 1.0, "xy": [1.0, -5.0]},
+    }
+
+
 def test_a_crossing_of_the_way_seen_down_its_opening_is_cut_across_to() -> None:
-    # two_rooms_graph with the loop's first corner (0, -3) having looked east into the dark:
-    # exploring saw 2.5 m free that way (EMC pick 5 s263237's start room opens onto a
-    # crossing's side that exploring only looked into: 1.38 x).
-    graph = two_rooms_graph()
-    graph["nodes"][2]["seen"] = {"0": 2.5}
-    plan = ReplayPlan([], graph=graph)
+    # EMC pick 5 s263237's start room opens onto a crossing's side that exploring only looked
+    # into (1.38 x): straight to what it saw free there, then to the crossing and on.
+    plan = ReplayPlan([], graph=straight_on_graph())
     plan.cross_room(0)
     rays = {xy: k for _, k, xy in plan.later_rays(0.5, 0.3)}
     assert rays[(0.0, -3.0)] == 0 and rays[(1.0, -3.0)] == 2 and rays[(2.0, -3.0)] == 4
     assert (2.5, -3.0) not in rays  # within ray_margin_m of the depth seen
-    # PICO at the start room's mouth facing south, room 1 out of reach (look_m 2.3), a wall
-    # 1.5 m ahead hiding the corner itself and the view's (0.5, -3); its (1, -3) free: there,
-    # then to the corner and on east
+    assert (0.0, -5.0) not in rays  # the way turns there: not cut to (EMC pick 5 s527980)
+    # PICO at the start room's mouth facing south, a wall 1.5 m ahead hiding the crossing
+    # itself and the view's (0.5, -3); its (1, -3) free: there, then to the crossing, on south
     pico = Pico(percept=wall_ahead(1.5, Pose(0.0, -1.0, -0.5 * math.pi)), mapper=plan)
     drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.5, ray_margin_m=0.3)
     target = plan.room_target
-    assert target is not None and not target.mouth and target.out == 0
+    assert target is not None and not target.mouth and target.out == 3
     assert target.track[-2:] == ((1.0, -3.0), (0.0, -3.0)) and plan._progress == 2
-    assert plan.remaining == 1  # its turn is made at the end of the way across; (3, -3) next
+    assert plan.remaining == 1  # its step is done; the corner (0, -5) comes next
     # ray_step_m 0: the crossings and their views are not used
-    plan = ReplayPlan([], graph=graph)
+    plan = ReplayPlan([], graph=straight_on_graph())
     plan.cross_room(0)
     pico = Pico(percept=open_percept(Pose(0.0, -1.0, -1.0)), mapper=plan)
     drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.0)

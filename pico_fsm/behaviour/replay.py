@@ -455,16 +455,22 @@ class ReplayPlan:
 
     def later_rays(self, step_m: float, margin_m: float) -> list[tuple[int, int, XY]]:
         """(positioned step, k, point) of the crossings of the way after the room being
-        crossed, not passed yet: each crossing (k 0), and every ``step_m`` along what exploring
-        saw free from it down each opening (k 1, 2, ...: up to ``margin_m`` short of the depth
-        seen), in the way's order — what ``jump_to_node`` can cut across to (straight there,
-        then along the view to the crossing: free, as exploring's laser showed it)."""
+        crossed, not passed yet, that the way goes straight on through: each crossing (k 0),
+        and every ``step_m`` along what exploring saw free from it down each opening (k 1, 2,
+        ...: up to ``margin_m`` short of the depth seen), in the way's order — what
+        ``jump_to_node`` can cut across to (straight there, then along the view to the
+        crossing: free, as exploring's laser showed it)."""
         target = self._room_target
         if target is None or self._by_position is None or self.graph is None or self.way is None:
             return []
         out: list[tuple[int, int, XY]] = []
         for i, p in enumerate(self._by_position):
             if i in self._used or p.order <= target.order or p.by_position:
+                continue
+            if p.step.direction != "ahead":
+                # a crossing the way turns at: handed over to Normal on it, heading the new way
+                # before Drive Safe had seen the crossing, EnterCrossing misread it and the
+                # replay went round a loop (EMC pick 5 s527980 s0: 1.99 x; 1.00 without)
                 continue
             node = self.graph.nodes[self.way.hops[p.order].node]
             out.append((i, 0, p.xy))
