@@ -127,7 +127,7 @@ def test_a_shortcut_into_a_wall_put_up_gives_up_after_max_safety_interruptions(
     stem = "replay_room_pillar_put_up"
     request.applymarker(scenario_group(stem))
     request.getfixturevalue("shared_scenario_runs")
-    cases = scenarios.cases([load_scenario(SCENARIOS_DIR / f"{stem}.yaml")])
+    cases = list(scenarios.cases([load_scenario(SCENARIOS_DIR / f"{stem}.yaml")]))
     to_safety = 0
     for case in cases:
         result, _ = scenarios.run_case(case)
