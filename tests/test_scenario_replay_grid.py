@@ -124,15 +124,16 @@ def test_the_changed_maze_scenarios_fire_the_fallbacks(
     assert sum(here) >= 1, fired_in
 
 
+PILLAR = "replay_room_pillar_put_up"
+
+
+@pytest.mark.parametrize("stem", [pytest.param(PILLAR, marks=scenario_group(PILLAR))])
 def test_a_shortcut_into_a_wall_put_up_gives_up_after_max_safety_interruptions(
-    request: pytest.FixtureRequest,
+    stem: str, shared_scenario_runs: None
 ) -> None:
     # replay_room_pillar_put_up: ToMouth meets the new wall, Safety backs off, ToMouth again...
     # ShortcutFailed gives up at crossing_overdue's max_safety (4) interruptions, not after
     # ~8 of them at its 60 s (the shared runs of test_scenario, summed over the file's cases).
-    stem = "replay_room_pillar_put_up"
-    request.applymarker(scenario_group(stem))
-    request.getfixturevalue("shared_scenario_runs")
     cases = list(scenarios.cases([load_scenario(SCENARIOS_DIR / f"{stem}.yaml")]))
     to_safety = 0
     for case in cases:
