@@ -202,6 +202,10 @@ states:
       Replaying: across the room to the mouth the way leaves it by, along what exploring drove
       there (the mapped graph's room passage) with its corners cut where the laser shows free.
     drive: 1
+    # A mouth whose corridor turns within within_m on the way (the passage to the next node at
+    # most slack_m longer than that L): make for the turn and leave the way after it (else
+    # ToMouth drove on out of the mouth into the wall the corridor turns at, and Safety).
+    on_enter: [{name: bend_mouth, params: {within_m: 0.5, slack_m: 0.5}}]
     controller: drive_to_mouth
     params:
       speed_mps: 0.25
@@ -223,6 +227,16 @@ states:
       # ShortcutFailed followed the wall round the room after all (replay 1.6-2.4 x).
       raw_window_deg: 5.0
       corner_margin_m: 0.08
+      # a later room of the way (a point of its track) seen free straight from here, within
+      # this: across to it, the way between cut off (0: never); such points outside the field
+      # of view less later_margin_deg are turned to first, once per room (on the spot)
+      later_look_m: 6.0
+      later_margin_deg: 15.0
+      # ... or a crossing of the way after this room seen so, or a point of what exploring saw
+      # free from it down an opening (every ray_step_m, up to ray_margin_m short of the depth
+      # seen; ray_step_m 0: the crossings' views not used): there, then to the crossing
+      ray_step_m: 0.25
+      ray_margin_m: 0.3
 
   # Arrow signs in rooms (the camera on: --set robot.camera.enabled=true). A room has no
   # crossing centre where choose_direction could read a sign: PICO looks round once it is in
@@ -263,6 +277,7 @@ states:
   - name: Safety
     description: Safety Driving — a minimum too close; creep away from it, then go back.
     drive: 1
+    on_enter: [count_shortcut_safety]  # a replay's way across a room interrupted (ShortcutFailed)
     controller: safety_escape
     params:
       speed_mps: 0.05
@@ -295,6 +310,17 @@ transitions:
         params:
           {past_m: 0.2, max_along_m: 1.2, max_off_m: 0.5, max_heading_deg: 45.0, near_m: 0.3}
     before: [take_planned_room, start_shortcut]  # the room planned_room found
+  # Replaying, on the way to the way's next room (no crossing to turn at before it): a point of
+  # what exploring drove in it seen free straight from here (within look_m, nothing nearer than
+  # clearance_m to the line, in Safety's view of wall ends): across to it now, not first to
+  # where exploring came into the room (a crossing on its track the way arrives at beyond).
+  - name: RoomInView
+    source: [Normal, EnterCrossing, ExitCrossing]
+    dest: ToMouth
+    conditions:
+      - name: room_in_view
+        params: {look_m: 6.0, clearance_m: 0.35, raw_window_deg: 5.0, corner_margin_m: 0.08}
+    before: [take_room_in_view, start_shortcut]  # the room and point room_in_view found
 
   # Spawned where there is no wall pair (the start room of a course maze): a room from the start.
   - name: StartInRoom
@@ -430,12 +456,12 @@ transitions:
       - {name: past_mouth, params: {past_m: 0.1, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
   # Not there in good time (a pillar in the way, odometry drifted, a wall the way ran into and
-  # Safety backed off from, again and again): along the wall after all.
+  # Safety backed off from, again and again: max_safety times): along the wall after all.
   - name: ShortcutFailed
     source: ToMouth
     dest: Room
     conditions:
-      - {name: crossing_overdue, params: {seconds: 60.0}}
+      - {name: crossing_overdue, params: {seconds: 60.0, max_safety: 4}}
     before: [leave_room, forget_room_track]
   # Signs in rooms (the states above). Looking round once per place (min_apart_m from the
   # last look), with the camera on; a sign in view in the room, or while looking, decides.

@@ -14,6 +14,15 @@ and each mouth's corridor heading. On the replay the plan names the room's track
    onto it, ψ = −atan(β·e) (e the offset from the line), until ``at_mouth`` hands over to
    Normal.
 
+3. past the room: a point of a later room of the way, a crossing of the way or a point of what
+   exploring saw free from one down an opening (``later_look_m``, ``ray_step_m``), in view and
+   free, is cut across to, the way between done (turned to on the spot first, once, when it
+   lies behind: no way driven); the way's next room is crossed from where its track comes
+   into view (``room_in_view``, RoomInView), and a mouth whose corridor turns at once is made
+   for at the turn (``bend_mouth``);
+4. back from Safety the aim is found again, and after ``max_safety`` interruptions
+   ShortcutFailed follows the wall after all.
+
 A heading error over ``turn_above_deg`` (on the mouth's line: ``line_turn_deg``) is turned on
 the spot first. Headings are maze axes
 corrected by the heading reference (``pico_fsm.behaviour.compass``). Safety still guards: a
@@ -34,6 +43,7 @@ from pico_fsm.behaviour.geometry import (
     scan_points,
     wrap_angle,
 )
+from pico_fsm.behaviour.loops import XY
 from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayPlan
@@ -121,12 +131,27 @@ def drive_to_mouth(
     slow_down: float = 0.6,
     raw_window_deg: float = 5.0,
     corner_margin_m: float = 0.08,
+    later_look_m: float = 6.0,
+    later_margin_deg: float = 15.0,
+    ray_step_m: float = 0.25,
+    ray_margin_m: float = 0.3,
 ) -> Twist:
     """ToMouth: across the room along exploring's track, corners cut (the module docstring)."""
-    target = pico.mapper.room_target if pico.mapper is not None else None
     p = pico.percept
+    if p is not None and isinstance(pico.mapper, ReplayPlan) and later_look_m > 0.0:
+        view = (clearance_m, raw_window_deg, corner_margin_m)
+        ray = (ray_step_m, ray_margin_m)
+        look = _cut_to_later_room(pico.mapper, p, later_look_m, later_margin_deg, view, ray)
+        if look is not None:
+            return Twist(angular_z=math.copysign(turn_rps, look))
+    target = pico.mapper.room_target if pico.mapper is not None else None
     if target is None or p is None:
         return STOP
+    # back from Safety: aim afresh (the aim only moves on while PICO turns towards it, and the
+    # point it held may be out of sight now: EMC pick 2 s298491 drove at it into Safety four
+    # times, then ShortcutFailed)
+    if target.safeties != pico.memory.shortcut_safety:
+        target.safeties, target.aim = pico.memory.shortcut_safety, target.reached
     xy, yaw = (p.odometry.x, p.odometry.y), p.odometry.yaw
     out_axis = _axis(target.out, pico)
     mouth = target.xy
@@ -160,6 +185,111 @@ def drive_to_mouth(
         return Twist(angular_z=math.copysign(turn_rps, err))
     speed = speed_mps * (1.0 - slow_down * abs(err) / limit)
     return Twist(linear_x=speed, angular_z=max(-max_angular_rps, min(max_angular_rps, gain * err)))
+
+
+def _cut_to_later_room(
+    plan: ReplayPlan,
+    p: Percept,
+    look_m: float,
+    margin_deg: float,
+    view: tuple[float, float, float],
+    ray: tuple[float, float] = (0.0, 0.0),
+) -> float | None:
+    # A point of a later room of the way that the laser shows free straight from here (within
+    # look_m; the start room of EMC pick 3 s842675 lies beside the room the way leaves the
+    # maze by, which exploring reached round a loop: 2.2 x): across to it, the way between cut.
+    # Or a crossing of the way after this room, or a point of what exploring saw free from it
+    # down an opening (``ray``: ReplayPlan.later_rays' step and margin; EMC pick 5 s263237's
+    # start room opens onto a crossing's side that exploring only looked into: 1.38 x), then
+    # to the crossing: whichever is farther along the way. Such points behind PICO (outside
+    # its field of view less margin_deg) are turned to first, once per room crossed (on the
+    # spot: no way driven): the bearing to turn by, else None.
+    target, later = plan.room_target, plan.later_points()
+    if target is None:
+        return None
+    k = _seen_free(p, later, look_m, view)
+    rays = plan.later_rays(*ray) if ray[0] > 0.0 else []
+    seen = _all_seen_free(p, rays, look_m, view)
+    # the crossing farthest along the way, by the point of its view nearest to it, or the
+    # later room's point, whichever is farther along the way
+    r = max(seen, key=lambda j: (rays[j][0], -rays[j][1]), default=None)
+    if r is not None and (k is None or plan.step_order(rays[r][0]) > plan.rooms[later[k][0]].order):
+        plan.jump_to_node(rays[r][0], rays[r][2], (p.odometry.x, p.odometry.y))
+        return None
+    if k is not None:
+        plan.jump_to(later[k][0], later[k][1])
+        return None
+    if not later and not rays:
+        return None
+    points = np.array([xy for _, _, xy in later] + [xy for _, _, xy in rays], dtype=float)
+    rel = points - np.array([p.odometry.x, p.odometry.y])
+    near = np.flatnonzero(np.hypot(rel[:, 0], rel[:, 1]) <= look_m)
+    if not near.size or target.looked or not len(p.angles):
+        return None
+    bearing = np.arctan2(rel[near, 1], rel[near, 0]) - p.odometry.yaw
+    bearing = (bearing + math.pi) % (2.0 * math.pi) - math.pi
+    half = min(-float(p.angles[0]), float(p.angles[-1])) - math.radians(margin_deg)
+    behind = np.flatnonzero(np.abs(bearing) > half)
+    if not behind.size:
+        target.looked = True  # all in view now: not seen free from here
+        return None
+    return float(bearing[behind.max()])
+
+
+def _all_seen_free(
+    p: Percept, points: list[tuple[int, int, XY]], look_m: float, view: tuple[float, float, float]
+) -> list[int]:
+    # Which of ``points`` (a, b, xy) within look_m the laser shows free straight from PICO
+    # (``visible``), by index.
+    if not points:
+        return []
+    xy = np.array([pt for _, _, pt in points], dtype=float)
+    near = np.flatnonzero(np.hypot(xy[:, 0] - p.odometry.x, xy[:, 1] - p.odometry.y) <= look_m)
+    if not near.size:
+        return []
+    return [int(i) for i in near[visible(p, xy[near], *view)]]
+
+
+def _seen_free(
+    p: Percept, points: list[tuple[int, int, XY]], look_m: float, view: tuple[float, float, float]
+) -> int | None:
+    # The last of ``points`` (room, index, xy) within look_m that the laser shows free straight
+    # from PICO, None: none.
+    return max(_all_seen_free(p, points, look_m, view), default=None)
+
+
+@library.condition("room_in_view")
+def room_in_view(
+    pico: Pico,
+    look_m: float = 6.0,
+    clearance_m: float = 0.35,
+    raw_window_deg: float = 5.0,
+    corner_margin_m: float = 0.08,
+) -> bool:
+    """Replaying, on the way to the way's next room (no crossing to turn at before it): a
+    point of what exploring drove in it, within ``look_m``, that the laser shows free straight
+    from here, nothing nearer than ``clearance_m`` to the line (in Safety's view of wall ends,
+    ``raw_window_deg`` / ``corner_margin_m``) — across to it now, not first to where exploring
+    came into the room (which may lie beyond: a crossing on the room's track the way arrives
+    at past it, EMC pick 3 s943883, 1.43 x)."""
+    p, plan = pico.percept, pico.mapper
+    if p is None or not isinstance(plan, ReplayPlan):
+        remember_found(pico, "room_in_view", None)
+        return False
+    ahead = plan.room_ahead()
+    k = _seen_free(p, ahead, look_m, (clearance_m, raw_window_deg, corner_margin_m))
+    found = None if k is None else (plan, ahead[k][0], ahead[k][1])
+    remember_found(pico, "room_in_view", found)
+    return found is not None
+
+
+@library.action("take_room_in_view")
+def take_room_in_view(pico: Pico) -> None:
+    """The room ``room_in_view`` found this tick: the plan crosses it, from the point seen."""
+    found = found_now(pico, "room_in_view")
+    if found is not None:
+        plan, room, point = found
+        plan.cross_room_from(room, point)
 
 
 @library.action("trace_room")
@@ -217,15 +347,36 @@ def past_mouth(
 @library.action("start_shortcut")
 def start_shortcut(pico: Pico) -> None:
     """The replay begins crossing the room to its mouth now (``crossing_overdue`` counts from
-    here, through any Safety or Blind on the way)."""
+    here, through any Safety or Blind on the way, and Safety's interruptions from none)."""
     pico.memory.shortcut_since_t = pico.t
+    pico.memory.shortcut_safety = 0
+
+
+@library.action("count_shortcut_safety")
+def count_shortcut_safety(pico: Pico) -> None:
+    """Into Safety: one more interruption of the replay's way across a room, if it is on one
+    (``crossing_overdue``'s ``max_safety``)."""
+    if pico.mapper is not None and pico.mapper.room_target is not None:
+        pico.memory.shortcut_safety += 1
+
+
+@library.action("bend_mouth")
+def bend_mouth(pico: Pico, within_m: float = 0.5, slack_m: float = 0.5) -> None:
+    """Into ToMouth: where the mouth's corridor turns within ``within_m`` of it on the way
+    (the passage to the next node at most ``slack_m`` longer than that L), make for where it
+    turns and leave the way it goes on from there (``ReplayPlan.bend_mouth``)."""
+    if isinstance(pico.mapper, ReplayPlan):
+        pico.mapper.bend_mouth(within_m, slack_m)
 
 
 @library.condition("crossing_overdue")
-def crossing_overdue(pico: Pico, seconds: float = 60.0) -> bool:
+def crossing_overdue(pico: Pico, seconds: float = 60.0, max_safety: int = 4) -> bool:
     """Crossing the room (since ``start_shortcut``, else since ToMouth was entered) has taken
-    longer than ``seconds``: Safety's returns to ToMouth do not restart the clock, so a
-    shortcut that keeps meeting a wall still gives up."""
+    longer than ``seconds``, or Safety has interrupted it ``max_safety`` times (0: no limit):
+    Safety's returns to ToMouth do not restart the clock, so a shortcut that keeps meeting a
+    wall still gives up — and without waiting out the clock, backing off again and again."""
+    if max_safety > 0 and pico.memory.shortcut_safety >= max_safety:
+        return True
     since = pico.memory.shortcut_since_t
     return pico.t - (pico.state_entered_t if since is None else since) > seconds
 
