@@ -219,6 +219,18 @@ transitions:
     dest: Turning
     conditions: [{name: planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
     before: [mark_crossing, take_planned_turn]  # the turn planned_turn found
+  # ... and at any node the way turns at when Enter Crossing found no centre there (InRoom's
+  # test, tried before it): after Safety on a straight-through crossing, Enter Crossing ran on
+  # to the corner after it unresolved and took it for a room; Room's wall following turned PICO
+  # back and the plan never recovered (EMC pick 2 s260159: 3.5 x, two replays not out).
+  - name: PlannedTurnUnresolved
+    source: DriveSafe_EnterCrossing
+    dest: Turning
+    conditions:
+      - name: crossing_unresolved
+        params: {widths: 1.3, min_distance_m: 1.0, max_time_s: 15.0, default_width_m: 1.0}
+      - {name: planned_turn_at_any_node, params: {reach_m: 0.5, ahead_m: 0.5}}
+    before: [mark_crossing, take_planned_turn]
 
   # Replaying, the plan can no longer be followed (pico_fsm/behaviour/fallback.py): a crossing
   # without the opening the way leaves by, a dead end or a room the way does not cross (one

@@ -359,3 +359,16 @@ def test_exit_crossing_hands_over_to_enter_crossing_without_a_crossing_depth() -
     (t,) = [t for t in spec.transitions if t.name == "NextCrossing"]
     names = [c.name for c in t.before]
     assert names.index("forget_crossing_depth") > names.index("mark_entry")
+
+
+def test_a_replay_turns_by_its_plan_where_enter_crossing_would_take_a_corner_for_a_room() -> None:
+    # PlannedTurnUnresolved (decision_making.yaml) is tried before InRoom (drive_safe.yaml, which
+    # it includes) and tests Enter Crossing unresolved exactly as InRoom does.
+    spec = Behaviour.load().spec
+    names = [t.name for t in spec.transitions]
+    (turn,) = [t for t in spec.transitions if t.name == "PlannedTurnUnresolved"]
+    (room,) = [t for t in spec.transitions if t.name == "InRoom"]
+    assert names.index("PlannedTurnUnresolved") < names.index("InRoom")
+    assert [c.name for c in turn.conditions] == ["crossing_unresolved", "planned_turn_at_any_node"]
+    unresolved = [c for c in room.conditions if c.name == "crossing_unresolved"]
+    assert turn.conditions[0].params == unresolved[0].params

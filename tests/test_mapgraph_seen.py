@@ -159,6 +159,12 @@ def test_a_view_meeting_a_corridor_driven_across_it_splits_it_at_a_node_only_see
     assert due is not None and due[1] == "left"  # heading west, south is its left
     plan.take_turn(due[0])
     assert plan.turn_due((2.0, 4.0), -0.5 * math.pi, reach_m=0.25) is None  # done
+    # B was driven: only Enter Crossing unresolved there turns by the plan (PlannedTurnUnresolved),
+    # up to ahead_m short of it (a replay at the corner after a crossing it passed straight on
+    # through, no centre found, took the corner for a room: EMC pick 2 s260159).
+    assert plan.turn_due((2.0, 2.3), -0.5 * math.pi, reach_m=0.5, ahead_m=0.5) is None
+    at_b = plan.turn_due((2.0, 2.3), -0.5 * math.pi, reach_m=0.5, ahead_m=0.5, only_seen=False)
+    assert at_b is not None and at_b[1] == "left"  # heading south, east is its left
 
 
 def test_two_room_tracks_that_meet_are_one_free_space_a_replay_switches_at() -> None:

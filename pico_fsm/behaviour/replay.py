@@ -285,19 +285,26 @@ class ReplayPlan:
         return self._take(ReplayStep(direction, self._by_position[i].step.openings))
 
     def turn_due(
-        self, xy: XY, heading_rad: float, reach_m: float, ahead_m: float = 0.02
+        self,
+        xy: XY,
+        heading_rad: float,
+        reach_m: float,
+        ahead_m: float = 0.02,
+        only_seen: bool = True,
     ) -> tuple[int, str] | None:
         """(step, direction) of the way's next turn at a node only seen (where exploring drove
         through a crossing uncounted, which a replay may not stop at either) when PICO, heading
         ``heading_rad``, is at it: at most ``ahead_m`` short of it along the heading, at most
         ``reach_m`` past it or off to the side; None: none. (By straight distance a turn began up
-        to ``reach_m`` early, off the new corridor's middle: in a 0.8 m corridor, into its wall.)"""
+        to ``reach_m`` early, off the new corridor's middle: in a 0.8 m corridor, into its wall.)
+        ``only_seen`` False: at any node of the way it turns at (Enter Crossing found no centre
+        where the plan has one)."""
         if self._by_position is None:
             return None
         heading = heading_index(heading_rad)
         cos_h, sin_h = math.cos(heading_rad), math.sin(heading_rad)
         for i, p in enumerate(self._by_position):
-            if i in self._used or not p.by_position:
+            if i in self._used or (only_seen and not p.by_position):
                 continue
             dx, dy = p.xy[0] - xy[0], p.xy[1] - xy[1]
             along, across = dx * cos_h + dy * sin_h, abs(dy * cos_h - dx * sin_h)

@@ -381,11 +381,14 @@ def crossing_overdue(pico: Pico, seconds: float = 60.0, max_safety: int = 4) -> 
     return pico.t - (pico.state_entered_t if since is None else since) > seconds
 
 
-def _turn_due(pico: Pico, reach_m: float, ahead_m: float) -> tuple[ReplayPlan, int, str] | None:
+def _turn_due(
+    pico: Pico, reach_m: float, ahead_m: float, only_seen: bool
+) -> tuple[ReplayPlan, int, str] | None:
     p, plan = pico.percept, pico.mapper
     if p is None or not isinstance(plan, ReplayPlan):
         return None
-    due = plan.turn_due((p.odometry.x, p.odometry.y), p.odometry.yaw, reach_m, ahead_m)
+    xy = (p.odometry.x, p.odometry.y)
+    due = plan.turn_due(xy, p.odometry.yaw, reach_m, ahead_m, only_seen)
     return None if due is None else (plan, *due)
 
 
@@ -395,7 +398,17 @@ def planned_turn(pico: Pico, reach_m: float = 0.25, ahead_m: float = 0.02) -> bo
     drove through uncounted, or a corner two views met at) — at most ``ahead_m`` short of it,
     at most ``reach_m`` past or aside: turn there by odometry, whether or not a crossing centre
     is found."""
-    due = _turn_due(pico, reach_m, ahead_m)
+    due = _turn_due(pico, reach_m, ahead_m, only_seen=True)
+    remember_found(pico, "planned_turn", due)
+    return due is not None
+
+
+@library.condition("planned_turn_at_any_node")
+def planned_turn_at_any_node(pico: Pico, reach_m: float = 0.5, ahead_m: float = 0.5) -> bool:
+    """Replaying: PICO is within ``ahead_m`` short of (``reach_m`` past or aside) any node the
+    way turns at, driven or only seen — for Enter Crossing unresolved there
+    (PlannedTurnUnresolved): the plan's turn, not a room. ``take_planned_turn`` takes it."""
+    due = _turn_due(pico, reach_m, ahead_m, only_seen=False)
     remember_found(pico, "planned_turn", due)
     return due is not None
 
