@@ -493,20 +493,22 @@ class ReplayPlan:
         assert self._by_position is not None
         return self._by_position[step].order
 
+    def _skip_to(self, order: int, rooms_before: int, steps_through: int) -> None:
+        # A cut across to hop ``order`` of the way: its rooms of hops before ``rooms_before``
+        # and its positioned steps of hops up to ``steps_through`` are done (hops are ints).
+        assert self._by_position is not None
+        self._rooms_used.update(i for i, r in enumerate(self.rooms) if r.order < rooms_before)
+        self._used.update(i for i, p in enumerate(self._by_position) if p.order <= steps_through)
+        self._progress = max(self._progress, order)
+        self._next = len(self._used)
+
     def jump_to_node(self, step: int, point: XY, from_xy: XY) -> None:
         """Straight on from the room being crossed to ``point`` (``later_rays``), then to the
         crossing of positioned step ``step`` and on out of it the way the way leaves it; what
         the way passes before it is done (its turn is made at the end of the way across)."""
         assert self._by_position is not None
         node = self._by_position[step]
-        for i, r in enumerate(self.rooms):
-            if r.order < node.order:
-                self._rooms_used.add(i)
-        for i, p in enumerate(self._by_position):
-            if p.order <= node.order:
-                self._used.add(i)
-        self._progress = max(self._progress, node.order)
-        self._next = len(self._used)
+        self._skip_to(node.order, rooms_before=node.order, steps_through=node.order)
         track = (from_xy, point, node.xy) if point != node.xy else (from_xy, node.xy)
         self._room_target = RoomTarget(track, None, node.taken, order=node.order, mouth=False)
         log.debug("replay: across to %s and on to the crossing at %s", _fmt(point), _fmt(node.xy))
@@ -515,15 +517,7 @@ class ReplayPlan:
         """Straight on from the room being crossed to point ``point`` of the way's later room
         ``room`` (``later_points``), the way between cut off: what it passes is done."""
         later = self.rooms[room]
-        assert self._by_position is not None
-        for i, r in enumerate(self.rooms):
-            if r.order <= later.order:
-                self._rooms_used.add(i)
-        for i, p in enumerate(self._by_position):
-            if p.order < later.order:
-                self._used.add(i)
-        self._progress = max(self._progress, later.order)
-        self._next = len(self._used)
+        self._skip_to(later.order, rooms_before=later.order + 1, steps_through=later.order - 1)
         self._room_target = replace(later, reached=point, aim=point)
         log.debug(
             "replay: across to %s, in the way's room at %s",
