@@ -125,9 +125,13 @@ def follow_right_wall(
         keep &= p.valid
     r, a = ranges[keep], p.angles[keep]
     bearings = np.radians(np.arange(right_deg, left_deg + step_deg / 2, step_deg))
+    # Only a point nearer than the lane's far corners can be in a lane (along² + lateral² = r²;
+    # the factor leaves room for rounding): the same test on far fewer points, the same answer.
+    near = r < math.hypot(look_m, max(clearance_m, tight_clearance_m)) * (1.0 + 1e-9)
+    rn, an = r[near], a[near]
     for half in (clearance_m, tight_clearance_m):  # a narrower lane where no wide one is free
         for bearing in bearings:
-            along, lateral = r * np.cos(a - bearing), r * np.sin(a - bearing)
+            along, lateral = rn * np.cos(an - bearing), rn * np.sin(an - bearing)
             if not np.any((along > 0) & (along < look_m) & (np.abs(lateral) < half)):
                 turn = float(np.clip(gain * bearing, -max_turn_rps, max_turn_rps))
                 room = _room_ahead(r, a, body_radius_m + stop_margin_m) - body_radius_m
