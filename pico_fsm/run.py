@@ -360,7 +360,8 @@ def run_episode(
     clock = time.perf_counter
     start = last_progress = clock()
     pipeline.reset()
-    behaviour.reset()
+    reset = getattr(behaviour, "reset_unless_pristine", None)  # (a stand-in may lack it)
+    (reset or behaviour.reset)()
     memory: Any = getattr(getattr(behaviour, "pico", None), "memory", None)
     if hasattr(memory, "time_limit_s"):  # one limit: Decision Making's TimeLimit reads the run's
         memory.time_limit_s = limit

@@ -149,9 +149,36 @@ def load_crossings(
     if not Path(path).is_file():
         return None
     fov = fov_of(laser_geometry, module)
+    # The validated file, once per contents, overrides and field of view (an episode loads the
+    # same one as the last); each caller gets its own matcher on it (it memoises per percept).
+    try:
+        text = Path(path).read_bytes()
+        key = (str(Path(path).resolve()), repr(list(overrides)), repr(fov))
+    except OSError:
+        text, key = None, None
+    hit = _CROSSINGS.get(key) if key is not None else None
+    if hit is not None and hit[0] == text:
+        return module.CrossingPatterns(hit[1], hit[2])
     if fov is None:
-        return module.CrossingPatterns.load(path, list(overrides))
-    return module.CrossingPatterns.load(path, list(overrides), fov_rad=fov)
+        patterns = module.CrossingPatterns.load(path, list(overrides))
+    else:
+        patterns = module.CrossingPatterns.load(path, list(overrides), fov_rad=fov)
+    if key is not None:
+        if len(_CROSSINGS) >= 64:
+            _CROSSINGS.clear()
+        _CROSSINGS[key] = (text, patterns.spec, patterns.file)
+    return patterns
+
+
+_CROSSINGS: dict[tuple[str, str, str], tuple[bytes | None, Any, str]] = {}
+
+
+def forget_loaded() -> None:
+    """Forget the machines and crossing patterns loaded so far (the live view's reload)."""
+    from pico_fsm.fsm.loader import forget_loaded as forget_machines
+
+    forget_machines()
+    _CROSSINGS.clear()
 
 
 def fov_of(laser_geometry: Any, module: Any) -> tuple[float, float] | None:

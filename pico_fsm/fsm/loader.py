@@ -45,6 +45,7 @@ module runs them and builds the :class:`MachineSpec` once, from their results.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -57,7 +58,7 @@ from pico_fsm.fsm.loading.parse import Parser
 from pico_fsm.fsm.loading.read import LibraryRef, command_line_scope, read_file
 from pico_fsm.fsm.spec import MachineSpec
 
-__all__ = ["LibraryRef", "check_machine", "is_machine_file", "load_machine"]
+__all__ = ["LibraryRef", "check_machine", "forget_loaded", "is_machine_file", "load_machine"]
 
 
 def load_machine(
@@ -67,11 +68,64 @@ def load_machine(
 
     ``libraries`` are used besides those the file names (``--library``; strings are resolved
     against the working directory)."""
-    spec, errors = _load(Path(path), list(overrides), libraries)
+    given = list(overrides)
+    key = _cache_key(Path(path), given, libraries)
+    hit = _LOADED.get(key) if key is not None else None
+    if hit is not None and _unchanged(hit[1]):
+        return hit[0]
+    spec, errors = _load(Path(path), given, libraries)
     if errors:
         raise errors[0]
     assert spec is not None
+    if key is not None:
+        if len(_LOADED) >= _LOADED_MAX:
+            _LOADED.clear()
+        _LOADED[key] = (spec, _contents(spec.files))
     return spec
+
+
+# Machines loaded in this process, by (file, overrides, libraries, working directory), each with
+# the contents of every file it was read from: an episode loads the same machine as the last
+# one (a scenario's seeds and widths, a replay after exploring), and a spec is an immutable
+# value, so it is reused while its files read the same. (Library modules are imported once per
+# process anyway, ``libraries._FILE_MODULES``.)
+_LOADED: dict[tuple[str, ...], tuple[MachineSpec, tuple[tuple[str, bytes | None], ...]]] = {}
+_LOADED_MAX = 64
+
+
+def forget_loaded() -> None:
+    """Forget the machines loaded so far: the next :func:`load_machine` reads its files again
+    (the live view's reload asks for that, whether or not they changed)."""
+    _LOADED.clear()
+
+
+def _cache_key(
+    path: Path, overrides: list[Override], libraries: Sequence[LibraryRef]
+) -> tuple[str, ...] | None:
+    if not all(isinstance(lib, str) for lib in libraries):
+        return None  # a Library object: no stable key
+    try:
+        where = (str(path.resolve()), os.getcwd())
+    except OSError:
+        return None
+    return (*where, repr(overrides), repr(list(libraries)))
+
+
+def _contents(files: Iterable[str]) -> tuple[tuple[str, bytes | None], ...]:
+    def read(file: str) -> bytes | None:
+        try:
+            return Path(file).read_bytes()
+        except OSError:
+            return None
+
+    return tuple((f, read(f)) for f in files)
+
+
+def _unchanged(snapshot: tuple[tuple[str, bytes | None], ...]) -> bool:
+    return (
+        all(data is not None for _, data in snapshot)
+        and _contents(f for f, _ in snapshot) == snapshot
+    )
 
 
 def check_machine(

@@ -69,9 +69,18 @@ class Runner:
         self.built: BuiltMachine = build_machine(self.spec, self.model)
         self.states_visited: list[str] = [self.state]
         self.finished: str | None = self._outcome()
+        self.pristine = True
+
+    def reset_unless_pristine(self) -> None:
+        """:meth:`reset`, unless nothing was stepped, triggered or adopted since the last one
+        (an episode resets the runner it was just built with: building the machine again,
+        ~3 ms, would give the same fresh model)."""
+        if not getattr(self, "pristine", False):
+            self.reset()
 
     def step(self, percept: Any) -> Twist:
         """One tick: hook, ``tick``, ``during``, controller. Returns the velocity command."""
+        self.pristine = False
         model = self.model
         model.percept = percept
         self.before_tick()
@@ -83,12 +92,14 @@ class Runner:
 
     def trigger(self, name: str) -> bool:
         """Fire another declared trigger by hand (tests, teleop). True when a transition fired."""
+        self.pristine = False
         return self._fire(name)
 
     def adopt(self, fresh: Runner) -> str:
         """Take ``fresh``'s machine (just loaded from edited YAML) while keeping the model's
         memory (``carried``), counts and logs — the live view's reload. Returns the state it
         resumes in: the same one when the new machine still has it, else the initial."""
+        self.pristine = False
         old, state = self.model, self.state
         new_states = {s.full_name: s for s in fresh.spec.iter_states()}
         keep = state in new_states and not new_states[state].children

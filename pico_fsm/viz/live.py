@@ -143,10 +143,11 @@ def reload_session(
 ) -> str:
     """Load the YAML again (machines, crossings, perception) and swap it into the running
     session. Raises InputError and changes nothing when any file is bad."""
-    from pico_fsm.behaviour.runtime import Behaviour
+    from pico_fsm.behaviour.runtime import Behaviour, forget_loaded
     from pico_fsm.perception.params import load_perception_params
     from pico_fsm.perception.pipeline import Pipeline
 
+    forget_loaded()  # read the files again, changed or not
     old = session.behaviour
     fresh = Behaviour.load(
         machines_dir=Path(machines_dir),
