@@ -247,3 +247,44 @@ def test_interp_and_wall_foot_kernels_equal_numpy_with_inf_and_nan() -> None:
                 assert geometry.is_wall_foot(m, r, ANGLES, span) == want_foot
                 feet += want_foot
     assert feet > 0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_line_of_sight_kernel_equals_numpy_and_visible_uses_it(seed: int) -> None:
+    from pico_fsm.behaviour import geometry, shortcut
+    from pico_fsm.messages import Extrema, Percept, Pose
+    from pico_fsm.perception._kernels import blocked_kernel, blocked_numpy
+
+    rng = np.random.default_rng(seed)
+    seen = set()
+    for _ in range(30):
+        m = int(rng.integers(0, 1081))
+        ox, oy = rng.uniform(-4, 4, m), rng.uniform(-4, 4, m)
+        k = int(rng.integers(0, 40))
+        ux, uy = np.cos(a := rng.uniform(-3.2, 3.2, k)), np.sin(a)
+        dist = rng.uniform(0.0, 6.0, k)
+        if m and k:  # points exactly on a line's edges: the comparisons' ties
+            ox[:k], oy[:k] = ux[: min(k, m)] * dist[: min(k, m)], uy[: min(k, m)] * 0.0
+        for c in (0.35, 0.05, 0.0):
+            want = blocked_numpy(ox, oy, ux, uy, dist, c)
+            got = blocked_kernel(ox, oy, ux, uy, dist, c)
+            assert got.dtype == np.bool_ and np.array_equal(got, want)
+            seen.update(want.tolist())
+    assert seen == {True, False}
+    # visible (ToMouth's line of sight) gives what its numpy formulas gave
+    n = ANGLES.size
+    r = np.full(n, 5.0)  # a round room, with a pillar and a few dropped beams
+    r[500:560] = rng.uniform(0.8, 1.2, 60)
+    r[rng.integers(0, n, 50)] = np.inf
+    p = Percept(
+        t=0.0, extrema=Extrema((), ()), ranges=r, angles=ANGLES, odometry=Pose(0.4, -0.2, 0.3)
+    )
+    pts = rng.uniform(-3, 3, (60, 2))
+    rel = pts - [0.4, -0.2]
+    c, s = np.cos(0.3), np.sin(0.3)
+    fx, fy = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]
+    d = np.hypot(fx, fy)
+    ox, oy = geometry.scan_points(p)
+    free = ~blocked_numpy(ox, oy, fx / d, fy / d, d, 0.35)
+    got = shortcut.visible(p, pts, 0.35)
+    assert not (got & ~free).any() and got.any() and not free.all()

@@ -82,13 +82,22 @@ def visible(
     ranges = _view_ranges(percept, raw_window_deg, corner_margin_m)
     ox, oy = scan_points(percept) if raw_window_deg is None else points_of(ranges, angles)
     ux, uy = fx / np.maximum(dist, 1e-9), fy / np.maximum(dist, 1e-9)
-    along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
-    across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
-    blocked = (along > 0.0) & (along < dist[:, None] + clearance_m) & (across < clearance_m)
+    blocked = _blocked(ox, oy, ux, uy, dist, float(clearance_m))
     bearing = np.arctan2(fy, fx)
     in_view = (bearing >= angles[0]) & (bearing <= angles[-1]) if len(angles) else bearing < 0
     reaches = _beam_reaches(percept, ranges, bearing, dist - clearance_m)
-    return in_view & ~blocked.any(axis=1) & reaches
+    return in_view & ~blocked & reaches
+
+
+def _blocked(
+    ox: np.ndarray, oy: np.ndarray, ux: np.ndarray, uy: np.ndarray, d: np.ndarray, c: float
+) -> np.ndarray:
+    # Per line: a scan point ahead on it within the clearance (one compiled pass; bit for bit
+    # its numpy reference, tests/test_kernels_match_numpy.py).
+    from pico_fsm.perception._kernels import blocked_kernel
+
+    arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (ox, oy, ux, uy, d)]
+    return blocked_kernel(*arrays, c)
 
 
 def _view_ranges(

@@ -481,3 +481,46 @@ def foot_kernel(
         if interp_kernel(a, angles, ranges) > limit:
             return False
     return True
+
+
+@njit(cache=True, nogil=True)
+def blocked_kernel(
+    ox: np.ndarray,
+    oy: np.ndarray,
+    ux: np.ndarray,
+    uy: np.ndarray,
+    dist: np.ndarray,
+    clearance: float,
+) -> np.ndarray:
+    """Per line i (unit direction ``ux[i], uy[i]``, length ``dist[i]``): whether a scan point j
+    lies ahead on it (``0 < along < dist + clearance``) and nearer to it than ``clearance``.
+    The same arithmetic as ``blocked_numpy`` (``behaviour.shortcut.visible``'s line of sight)
+    on each pair, a line's scan stopping at its first blocking point instead of filling the
+    lines × points matrices."""
+    n = ux.shape[0]
+    m = ox.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        reach = dist[i] + clearance
+        for j in range(m):
+            along = ox[j] * ux[i] + oy[j] * uy[i]
+            if along > 0.0 and along < reach:
+                if abs(-ox[j] * uy[i] + oy[j] * ux[i]) < clearance:
+                    out[i] = True
+                    break
+    return out
+
+
+def blocked_numpy(
+    ox: np.ndarray,
+    oy: np.ndarray,
+    ux: np.ndarray,
+    uy: np.ndarray,
+    dist: np.ndarray,
+    clearance: float,
+) -> np.ndarray:
+    """The numpy reference of :func:`blocked_kernel` (what ``visible`` computed before it)."""
+    along = ox[None, :] * ux[:, None] + oy[None, :] * uy[:, None]
+    across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
+    blocked = (along > 0.0) & (along < dist[:, None] + clearance) & (across < clearance)
+    return blocked.any(axis=1)
