@@ -504,10 +504,9 @@ def blocked_kernel(
         reach = dist[i] + clearance
         for j in range(m):
             along = ox[j] * ux[i] + oy[j] * uy[i]
-            if along > 0.0 and along < reach:
-                if abs(-ox[j] * uy[i] + oy[j] * ux[i]) < clearance:
-                    out[i] = True
-                    break
+            if along > 0.0 and along < reach and abs(-ox[j] * uy[i] + oy[j] * ux[i]) < clearance:
+                out[i] = True
+                break
     return out
 
 
