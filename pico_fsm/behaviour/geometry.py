@@ -203,10 +203,13 @@ def wall_feet(
 
 # The wall pair of the latest percept, by its parameters: Normal's guards, its controller and
 # its during-action all ask for the same pair every tick.
+# The wall feet too, by the two parameters they depend on: ``between_walls`` and
+# ``corridor_of_any_width`` differ only in the width they pair them against.
 class _PairMemo:
     def __init__(self) -> None:
         self.percept: Percept | None = None
         self.pairs: dict[tuple[float | None, ...], tuple[Extremum, Extremum] | None] = {}
+        self.feet: dict[tuple[float, float], tuple[Extremum, ...]] = {}
 
 
 _PAIR_MEMO = _PairMemo()
@@ -224,12 +227,16 @@ def wall_pair(
     ``max_distance_m``, one left and one right, 180° ± ``angle_tolerance_deg`` apart (spanning
     the remembered ``width_m`` within ``width_tolerance``, see :func:`opposite_pair`)."""
     key = (angle_tolerance_deg, max_distance_m, width_m, width_tolerance, foot_span_deg)
-    if _PAIR_MEMO.percept is not percept:
-        _PAIR_MEMO.percept, _PAIR_MEMO.pairs = percept, {}
-    pairs = _PAIR_MEMO.pairs
+    memo = _PAIR_MEMO
+    if memo.percept is not percept:
+        memo.percept, memo.pairs, memo.feet = percept, {}, {}
+    pairs = memo.pairs
     if key not in pairs:
-        minima = near_minima(percept.extrema.minima, max_distance_m)
-        feet = wall_feet(minima, percept.ranges, percept.angles, math.radians(foot_span_deg))
+        feet = memo.feet.get((max_distance_m, foot_span_deg))
+        if feet is None:
+            minima = near_minima(percept.extrema.minima, max_distance_m)
+            feet = wall_feet(minima, percept.ranges, percept.angles, math.radians(foot_span_deg))
+            memo.feet[(max_distance_m, foot_span_deg)] = feet
         tol = math.radians(angle_tolerance_deg)
         pairs[key] = opposite_pair(feet, tol, width_m, width_tolerance)
     return pairs[key]
