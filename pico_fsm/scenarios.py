@@ -536,16 +536,17 @@ def run_case(
     fired = dict(episode.transitions_fired)
     replay_states = None
     if sc.expect.replay is not None and episode.solved:
-        summary = episode.summary()
         changed = replay_scenario(sc)
         replay_case = replace(case, scenario=changed)
         maze = maze_for(changed, case.width_m) if changed is not sc else maze
         replayed = run_episode(
             session(
                 started(changed, maze),
-                replay=summary["final_map"],
-                replay_poses=summary.get("final_map_poses"),
-                replay_graph=summary.get("mapped_graph"),
+                # the summary's values (not episode.summary(): it would also find the maze's
+                # shortest ways, which exploring's judgement does not need)
+                replay=episode.final_map,
+                replay_poses=episode.final_map_poses,
+                replay_graph=episode.mapped_graph,
             )
         )
         failures += [f"replay: {f}" for f in judge_replay(replay_case, maze, replayed)]
