@@ -96,8 +96,10 @@ def _blocked(
     # its numpy reference, tests/test_kernels_match_numpy.py).
     from pico_fsm.perception._kernels import blocked_kernel
 
-    arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (ox, oy, ux, uy, d)]
-    return blocked_kernel(*arrays, c)
+    def f64(a: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    return blocked_kernel(f64(ox), f64(oy), f64(ux), f64(uy), f64(d), c)
 
 
 def _view_ranges(
