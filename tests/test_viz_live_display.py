@@ -39,6 +39,7 @@ def x_display():
         server.wait(timeout=10)
 
 
+@pytest.mark.early  # a CLI process with a window: collected first (tests/conftest.py), not last
 def test_run_view_opens_a_window_and_finishes_the_episode(x_display, tmp_path: Path) -> None:
     env = {**os.environ, "DISPLAY": x_display}
     env.pop("MPLBACKEND", None)
