@@ -246,3 +246,49 @@ def test_a_crossing_of_the_way_seen_down_its_opening_is_cut_across_to() -> None:
     pico = Pico(percept=open_percept(Pose(0.0, -1.0, -1.0)), mapper=plan)
     drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.0)
     assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)
+
+
+def straight_run_graph(last_leaves: int) -> dict[str, Any]:
+    # From the start (0, 0) east to a corner (2, 0), south to a corner (2, -2), west straight
+    # through two crossings (1, -2) and (0, -2) that exploring drove through, to a node
+    # (-1, -2) it leaves ``last_leaves``, out of the maze a metre on.
+    end = {2: [-2.0, -2.0], 3: [-1.0, -3.0]}[last_leaves]
+    return {
+        "nodes": [
+            _node((0.0, 0.0), [0], start=True),
+            _node((2.0, 0.0), [2, 3]),
+            _node((2.0, -2.0), [1, 2]),
+            _node((1.0, -2.0), [0, 1, 2]),
+            _node((0.0, -2.0), [0, 1, 2]),
+            _node((-1.0, -2.0), [0, last_leaves]),
+        ],
+        "edges": [
+            {"from": 0, "leaves": 0, "to": 1, "enters": 0, "length_m": 2.0},
+            {"from": 1, "leaves": 3, "to": 2, "enters": 3, "length_m": 2.0},
+            {"from": 2, "leaves": 2, "to": 3, "enters": 2, "length_m": 1.0},
+            {"from": 3, "leaves": 2, "to": 4, "enters": 2, "length_m": 1.0},
+            {"from": 4, "leaves": 2, "to": 5, "enters": 2, "length_m": 1.0},
+        ],
+        "start_leaves": 0,
+        "exit": {"from": 5, "leaves": last_leaves, "length_m": 1.0, "xy": end},
+    }
+
+
+def test_a_room_on_a_straight_run_is_crossed_to_its_far_end() -> None:
+    # EMC pick 4 s607355 s1: after the corner, Enter Crossing passed the way's next crossing
+    # unresolved and took the corridor for a room beyond it; aimed at that crossing (behind
+    # PICO by then), ToMouth turned back and round its side branch until the shortcut failed,
+    # and the replay, lost, explored to the time limit. Straight on to where the way turns.
+    for last_leaves in (3, 2):
+        plan = ReplayPlan([], graph=straight_run_graph(last_leaves))
+        plan.arrive((3, 1, 0, 0), (2.0, 0.0), 0.0)
+        assert plan.choose() == "right"
+        plan.turned("right")
+        plan.arrive((3, 1, 0, 0), (2.0, -2.0), -0.5 * math.pi)
+        assert plan.choose() == "right"
+        plan.turned("right")
+        plan.enter_room((1.7, -2.0), heading_rad=math.pi)  # Enter Crossing began here
+        target = plan.room_target
+        assert target is not None and not target.mouth and not plan.lost
+        assert target.track == ((1.7, -2.0), (-1.0, -2.0)) and target.out == last_leaves
+        assert plan._progress == 5 and plan._used == {0, 1, 2, 3, 4}  # passed: done

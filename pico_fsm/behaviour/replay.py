@@ -373,16 +373,38 @@ class ReplayPlan:
         if order in self._straight or before.leaves != hop.enters:
             return False  # once per passage, and a corridor's (not after a room given up)
         heading = heading_index(heading_rad)
-        along, across = line_offsets(stop, xy, heading * (0.5 * math.pi))  # the stop from PICO
-        if hop.enters != heading or along <= 0.0 or abs(across) > self.loop_tolerance_m:
+        if hop.enters != heading:
             return False
+        # On to the far end of the straight run the stop begins: the way's next stops it goes
+        # straight through on this line, up to the one it turns at (or its last before the
+        # exit). Enter Crossing passed them unresolved before it took this for a room: the
+        # first one lay behind PICO by then, and ToMouth turned back to it and round the
+        # crossing's side branch until its shortcut failed (EMC pick 4 s607355 s1, not out).
+        run: list[tuple[int, XY]] = []
+        stops = dict(self._stops)
+        while order < len(self.way.hops) and order in stops:
+            hop = self.way.hops[order]
+            along, across = line_offsets(stops[order], xy, heading * (0.5 * math.pi))
+            if hop.enters != heading or abs(across) > self.loop_tolerance_m:
+                break
+            run.append((order, stops[order]))
+            if hop.leaves != heading:
+                break  # it turns here (or crosses a room from here)
+            order += 1
+        if not run:
+            return False
+        order, stop = run[-1]
+        if line_offsets(stop, xy, heading * (0.5 * math.pi))[0] <= 0.0:
+            return False
+        hop = self.way.hops[order]
         out = heading if hop.leaves == ACROSS else hop.leaves
-        self._straight.add(order)
+        orders = {o for o, _ in run}
+        self._straight.update(orders)
         self._room_target = RoomTarget((xy, stop), None, out, order=order, mouth=False)
         self._progress = max(self._progress, order)
         for i, p in enumerate(self._by_position):
-            if p.order == order:
-                self._used.add(i)  # its turn is made at the end of the way across
+            if p.order in orders:
+                self._used.add(i)  # passed on the way across; its turn is made at its end
         log.debug("replay: straight across the room at %s to %s", _fmt(xy), _fmt(stop))
         return True
 
