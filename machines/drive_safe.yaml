@@ -456,12 +456,13 @@ transitions:
       - {name: past_mouth, params: {past_m: 0.1, max_off_m: 0.5, max_heading_deg: 45.0}}
     before: [leave_room, forget_crossing_depth]
   # Not there in good time (a pillar in the way, odometry drifted, a wall the way ran into and
-  # Safety backed off from, again and again: max_safety times): along the wall after all.
+  # Safety backed off from, again and again: max_safety times): along the wall after all. In
+  # good time: seconds, or seconds_per_m per metre of a longer track (round a room's walls).
   - name: ShortcutFailed
     source: ToMouth
     dest: Room
     conditions:
-      - {name: crossing_overdue, params: {seconds: 60.0, max_safety: 4}}
+      - {name: crossing_overdue, params: {seconds: 60.0, max_safety: 4, seconds_per_m: 6.0}}
     before: [leave_room, forget_room_track]
   # Signs in rooms (the states above). Looking round once per place (min_apart_m from the
   # last look), with the camera on; a sign in view in the room, or while looking, decides.

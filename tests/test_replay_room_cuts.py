@@ -292,3 +292,24 @@ def test_a_room_on_a_straight_run_is_crossed_to_its_far_end() -> None:
         assert target is not None and not target.mouth and not plan.lost
         assert target.track == ((1.7, -2.0), (-1.0, -2.0)) and target.out == last_leaves
         assert plan._progress == 5 and plan._used == {0, 1, 2, 3, 4}  # passed: done
+
+
+def test_a_long_track_across_a_room_is_given_time_by_its_length() -> None:
+    # EMC pick 1 s724789 s1: the start room's track round its walls to the mouth is 17 m (the
+    # walls hide the mouth: no corner to cut); ToMouth was 0.35 m short of it after 60 s,
+    # ShortcutFailed, and the replay, lost, explored: 3.87 x. 6 s a metre: 102 s there.
+    from types import SimpleNamespace
+
+    graph = two_rooms_graph()
+    track = [[0.0, 0.0], [0.0, 4.0], [4.0, 4.0], [4.0, -1.0], [0.0, -1.0]]  # to its mouth
+    graph["room_passages"][0]["track"] = track
+    plan = ReplayPlan([], graph=graph)
+    plan.cross_room(0)
+    pico = Pico(mapper=plan)
+    pico.percept = SimpleNamespace(t=0.0)  # type: ignore[assignment]
+    start_shortcut(pico)
+    pico.percept = SimpleNamespace(t=100.0)  # type: ignore[assignment]
+    assert not crossing_overdue(pico, seconds=60.0, seconds_per_m=6.0)  # 17 m: 102 s
+    assert crossing_overdue(pico, seconds=60.0, seconds_per_m=0.0)  # the clock alone
+    pico.percept = SimpleNamespace(t=103.0)  # type: ignore[assignment]
+    assert crossing_overdue(pico, seconds=60.0, seconds_per_m=6.0)

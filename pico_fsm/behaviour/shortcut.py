@@ -370,15 +370,28 @@ def bend_mouth(pico: Pico, within_m: float = 0.5, slack_m: float = 0.5) -> None:
 
 
 @library.condition("crossing_overdue")
-def crossing_overdue(pico: Pico, seconds: float = 60.0, max_safety: int = 4) -> bool:
+def crossing_overdue(
+    pico: Pico, seconds: float = 60.0, max_safety: int = 4, seconds_per_m: float = 6.0
+) -> bool:
     """Crossing the room (since ``start_shortcut``, else since ToMouth was entered) has taken
-    longer than ``seconds``, or Safety has interrupted it ``max_safety`` times (0: no limit):
-    Safety's returns to ToMouth do not restart the clock, so a shortcut that keeps meeting a
-    wall still gives up — and without waiting out the clock, backing off again and again."""
+    longer than ``seconds`` — or than ``seconds_per_m`` per metre of the track to the mouth,
+    where that is longer (ToMouth drives 0.25 m/s) —, or Safety has interrupted it
+    ``max_safety`` times (0: no limit): Safety's returns to ToMouth do not restart the clock,
+    so a shortcut that keeps meeting a wall still gives up — and without waiting out the clock,
+    backing off again and again."""
     if max_safety > 0 and pico.memory.shortcut_safety >= max_safety:
         return True
+    limit = seconds
+    target = pico.mapper.room_target if pico.mapper is not None else None
+    if target is not None and len(target.track) > 1:
+        # a track round the walls of a room that hide its mouth (no corner to cut): 17 m took
+        # ToMouth 60 s, 0.35 m short of the mouth, and the replay, lost, explored (EMC pick 1
+        # s724789 s1: 3.87 x)
+        track = np.asarray(target.track, dtype=float)
+        length = float(np.hypot(*np.diff(track, axis=0).T).sum())
+        limit = max(seconds, seconds_per_m * length)
     since = pico.memory.shortcut_since_t
-    return pico.t - (pico.state_entered_t if since is None else since) > seconds
+    return pico.t - (pico.state_entered_t if since is None else since) > limit
 
 
 def _turn_due(
