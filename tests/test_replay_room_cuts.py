@@ -313,3 +313,18 @@ def test_a_long_track_across_a_room_is_given_time_by_its_length() -> None:
     assert crossing_overdue(pico, seconds=60.0, seconds_per_m=0.0)  # the clock alone
     pico.percept = SimpleNamespace(t=103.0)  # type: ignore[assignment]
     assert crossing_overdue(pico, seconds=60.0, seconds_per_m=6.0)
+
+
+def test_a_room_of_the_way_is_not_due_before_the_turns_on_the_way_to_it() -> None:
+    # EMC pick 8 s987299 s0: just round a corner, PICO stood 1.2 m past a room's entry (a
+    # crossing of the way five turns further on) through the wall between; PlannedRoom made
+    # for its mouth: Safety four times, ShortcutFailed, lost, explored (3.20 x).
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)
+    plan.leave_room((0.0, -1.0))
+    args = ((3.2, -0.5), 0.5 * math.pi, 0.2, 1.2, 0.5, 45.0, 0.3)  # north, past (3, -1)
+    assert plan.room_due(*args) is None  # the corners (0, -3) and (3, -3) come first
+    plan.take_turn(0)
+    assert plan.room_due(*args) is None
+    plan.take_turn(1)
+    assert plan.room_due(*args) == 1

@@ -422,11 +422,12 @@ class ReplayPlan:
         exploring entered it by — ``past_m`` to ``max_along_m`` past that mouth along the way
         in, within ``max_off_m`` of its line and ``max_heading_deg`` of its heading, or within
         ``near_m`` of the mouth heading any way (turned in a bend there) — and not crossed
-        yet; None: none (a start room, whose spawn is no mouth, never is)."""
+        yet, with no turn of the way before it still to make; None: none (a start room, whose
+        spawn is no mouth, never is)."""
         if self._room_target is not None:
             return None
         for i, room in enumerate(self.rooms):
-            if i in self._rooms_used or room.entry_heading is None:
+            if i in self._rooms_used or room.entry_heading is None or self._turns_before(room):
                 continue
             axis = room.entry_heading * 0.5 * math.pi
             off = math.remainder(heading_rad - axis, 2.0 * math.pi)
@@ -440,6 +441,19 @@ class ReplayPlan:
             ):
                 return i
         return None
+
+    def _turns_before(self, room: RoomTarget) -> bool:
+        # The way turns (or crosses a room) at a hop after the last one driven and before the
+        # one it enters ``room`` at: PICO is not on the way into it yet, whatever its position
+        # says. Straight after a corner, 1.2 m past a crossing of the way (a room's entry)
+        # five turns further on, through the wall between: ToMouth drove at the wall, Safety
+        # four times, ShortcutFailed, lost (EMC pick 8 s987299 s0: 3.20 x).
+        if self.way is None:
+            return False
+        for hop in self.way.hops[self._progress + 1 : room.first]:
+            if hop.enters is not None and (hop.leaves != hop.enters or hop.leaves == ACROSS):
+                return True
+        return False
 
     def cross_room(self, index: int) -> None:
         """Cross the way's room ``index`` (``room_due``) to its mouth now."""
