@@ -328,3 +328,15 @@ def test_a_room_of_the_way_is_not_due_before_the_turns_on_the_way_to_it() -> Non
     assert plan.room_due(*args) is None
     plan.take_turn(1)
     assert plan.room_due(*args) == 1
+
+
+def test_a_room_left_for_back_off_does_not_keep_the_next_room_from_being_due() -> None:
+    # EMC pick 5 s652369: ToMouth backed off (NoProgress) twice in the start room and never
+    # left it by its mouth; that room stayed the target, the way's next room was never due
+    # (PlannedRoom, RoomInView) and the replay drove round a loop beside it (1.51 x).
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)  # no leave_room: Back Off came between
+    plan.take_turn(0)
+    plan.take_turn(1)
+    assert plan.room_due((3.2, -0.5), 0.5 * math.pi, 0.2, 1.2, 0.5, 45.0, 0.3) == 1
+    assert plan.room_ahead()[0][:2] == (1, 1)

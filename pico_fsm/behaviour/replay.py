@@ -423,9 +423,10 @@ class ReplayPlan:
         in, within ``max_off_m`` of its line and ``max_heading_deg`` of its heading, or within
         ``near_m`` of the mouth heading any way (turned in a bend there) — and not crossed
         yet, with no turn of the way before it still to make; None: none (a start room, whose
-        spawn is no mouth, never is)."""
-        if self._room_target is not None:
-            return None
+        spawn is no mouth, never is). Asked from the corridor states only: a room being crossed
+        then is one ToMouth was left for BackOff, not out by its mouth (EMC pick 5 s652369:
+        backed off twice in the start room, that room stayed the target, the way's next room
+        was never due, and the replay drove round a loop beside it: 1.51 x)."""
         for i, room in enumerate(self.rooms):
             if i in self._rooms_used or room.entry_heading is None or self._turns_before(room):
                 continue
@@ -464,11 +465,10 @@ class ReplayPlan:
 
     def room_ahead(self) -> list[tuple[int, int, XY]]:
         """(room, track index, point) of the way's next room when the next place the way
-        passes is where it is entered (no crossing to turn at before it; not the start room),
-        and PICO is not crossing one: what ``cross_room_from`` can cut across to (its first
-        point, the node entered by, and its mouth end not included)."""
-        if self._room_target is not None:
-            return []
+        passes is where it is entered (no crossing to turn at before it; not the start room):
+        what ``cross_room_from`` can cut across to (its first point, the node entered by, and
+        its mouth end not included). Asked from the corridor states only (a room being crossed
+        then was left for BackOff: ``room_due``)."""
         toward = next((o for o, _ in self._stops if o > self._progress), None)
         for i, room in enumerate(self.rooms):
             if i in self._rooms_used or room.first != toward or room.first == 0:
