@@ -246,3 +246,97 @@ def test_a_crossing_of_the_way_seen_down_its_opening_is_cut_across_to() -> None:
     pico = Pico(percept=open_percept(Pose(0.0, -1.0, -1.0)), mapper=plan)
     drive_to_mouth(pico, later_look_m=2.3, ray_step_m=0.0)
     assert plan.room_target is not None and plan.room_target.xy == (0.0, -1.0)
+
+
+def straight_run_graph(last_leaves: int) -> dict[str, Any]:
+    # From the start (0, 0) east to a corner (2, 0), south to a corner (2, -2), west straight
+    # through two crossings (1, -2) and (0, -2) that exploring drove through, to a node
+    # (-1, -2) it leaves ``last_leaves``, out of the maze a metre on.
+    end = {2: [-2.0, -2.0], 3: [-1.0, -3.0]}[last_leaves]
+    return {
+        "nodes": [
+            _node((0.0, 0.0), [0], start=True),
+            _node((2.0, 0.0), [2, 3]),
+            _node((2.0, -2.0), [1, 2]),
+            _node((1.0, -2.0), [0, 1, 2]),
+            _node((0.0, -2.0), [0, 1, 2]),
+            _node((-1.0, -2.0), [0, last_leaves]),
+        ],
+        "edges": [
+            {"from": 0, "leaves": 0, "to": 1, "enters": 0, "length_m": 2.0},
+            {"from": 1, "leaves": 3, "to": 2, "enters": 3, "length_m": 2.0},
+            {"from": 2, "leaves": 2, "to": 3, "enters": 2, "length_m": 1.0},
+            {"from": 3, "leaves": 2, "to": 4, "enters": 2, "length_m": 1.0},
+            {"from": 4, "leaves": 2, "to": 5, "enters": 2, "length_m": 1.0},
+        ],
+        "start_leaves": 0,
+        "exit": {"from": 5, "leaves": last_leaves, "length_m": 1.0, "xy": end},
+    }
+
+
+def test_a_room_on_a_straight_run_is_crossed_to_its_far_end() -> None:
+    # EMC pick 4 s607355 s1: after the corner, Enter Crossing passed the way's next crossing
+    # unresolved and took the corridor for a room beyond it; aimed at that crossing (behind
+    # PICO by then), ToMouth turned back and round its side branch until the shortcut failed,
+    # and the replay, lost, explored to the time limit. Straight on to where the way turns.
+    for last_leaves in (3, 2):
+        plan = ReplayPlan([], graph=straight_run_graph(last_leaves))
+        plan.arrive((3, 1, 0, 0), (2.0, 0.0), 0.0)
+        assert plan.choose() == "right"
+        plan.turned("right")
+        plan.arrive((3, 1, 0, 0), (2.0, -2.0), -0.5 * math.pi)
+        assert plan.choose() == "right"
+        plan.turned("right")
+        plan.enter_room((1.7, -2.0), heading_rad=math.pi)  # Enter Crossing began here
+        target = plan.room_target
+        assert target is not None and not target.mouth and not plan.lost
+        assert target.track == ((1.7, -2.0), (-1.0, -2.0)) and target.out == last_leaves
+        assert plan._progress == 5 and plan._used == {0, 1, 2, 3, 4}  # passed: done
+
+
+def test_a_long_track_across_a_room_is_given_time_by_its_length() -> None:
+    # EMC pick 1 s724789 s1: the start room's track round its walls to the mouth is 17 m (the
+    # walls hide the mouth: no corner to cut); ToMouth was 0.35 m short of it after 60 s,
+    # ShortcutFailed, and the replay, lost, explored: 3.87 x. 6 s a metre: 102 s there.
+    from types import SimpleNamespace
+
+    graph = two_rooms_graph()
+    track = [[0.0, 0.0], [0.0, 4.0], [4.0, 4.0], [4.0, -1.0], [0.0, -1.0]]  # to its mouth
+    graph["room_passages"][0]["track"] = track
+    plan = ReplayPlan([], graph=graph)
+    plan.cross_room(0)
+    pico = Pico(mapper=plan)
+    pico.percept = SimpleNamespace(t=0.0)  # type: ignore[assignment]
+    start_shortcut(pico)
+    pico.percept = SimpleNamespace(t=100.0)  # type: ignore[assignment]
+    assert not crossing_overdue(pico, seconds=60.0, seconds_per_m=6.0)  # 17 m: 102 s
+    assert crossing_overdue(pico, seconds=60.0, seconds_per_m=0.0)  # the clock alone
+    pico.percept = SimpleNamespace(t=103.0)  # type: ignore[assignment]
+    assert crossing_overdue(pico, seconds=60.0, seconds_per_m=6.0)
+
+
+def test_a_room_of_the_way_is_not_due_before_the_turns_on_the_way_to_it() -> None:
+    # EMC pick 8 s987299 s0: just round a corner, PICO stood 1.2 m past a room's entry (a
+    # crossing of the way five turns further on) through the wall between; PlannedRoom made
+    # for its mouth: Safety four times, ShortcutFailed, lost, explored (3.20 x).
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)
+    plan.leave_room((0.0, -1.0))
+    args = ((3.2, -0.5), 0.5 * math.pi, 0.2, 1.2, 0.5, 45.0, 0.3)  # north, past (3, -1)
+    assert plan.room_due(*args) is None  # the corners (0, -3) and (3, -3) come first
+    plan.take_turn(0)
+    assert plan.room_due(*args) is None
+    plan.take_turn(1)
+    assert plan.room_due(*args) == 1
+
+
+def test_a_room_left_for_back_off_does_not_keep_the_next_room_from_being_due() -> None:
+    # EMC pick 5 s652369: ToMouth backed off (NoProgress) twice in the start room and never
+    # left it by its mouth; that room stayed the target, the way's next room was never due
+    # (PlannedRoom, RoomInView) and the replay drove round a loop beside it (1.51 x).
+    plan = ReplayPlan([], graph=two_rooms_graph())
+    plan.cross_room(0)  # no leave_room: Back Off came between
+    plan.take_turn(0)
+    plan.take_turn(1)
+    assert plan.room_due((3.2, -0.5), 0.5 * math.pi, 0.2, 1.2, 0.5, 45.0, 0.3) == 1
+    assert plan.room_ahead()[0][:2] == (1, 1)

@@ -373,16 +373,38 @@ class ReplayPlan:
         if order in self._straight or before.leaves != hop.enters:
             return False  # once per passage, and a corridor's (not after a room given up)
         heading = heading_index(heading_rad)
-        along, across = line_offsets(stop, xy, heading * (0.5 * math.pi))  # the stop from PICO
-        if hop.enters != heading or along <= 0.0 or abs(across) > self.loop_tolerance_m:
+        if hop.enters != heading:
             return False
+        # On to the far end of the straight run the stop begins: the way's next stops it goes
+        # straight through on this line, up to the one it turns at (or its last before the
+        # exit). Enter Crossing passed them unresolved before it took this for a room: the
+        # first one lay behind PICO by then, and ToMouth turned back to it and round the
+        # crossing's side branch until its shortcut failed (EMC pick 4 s607355 s1, not out).
+        run: list[tuple[int, XY]] = []
+        stops = dict(self._stops)
+        while order < len(self.way.hops) and order in stops:
+            hop = self.way.hops[order]
+            along, across = line_offsets(stops[order], xy, heading * (0.5 * math.pi))
+            if hop.enters != heading or abs(across) > self.loop_tolerance_m:
+                break
+            run.append((order, stops[order]))
+            if hop.leaves != heading:
+                break  # it turns here (or crosses a room from here)
+            order += 1
+        if not run:
+            return False
+        order, stop = run[-1]
+        if line_offsets(stop, xy, heading * (0.5 * math.pi))[0] <= 0.0:
+            return False
+        hop = self.way.hops[order]
         out = heading if hop.leaves == ACROSS else hop.leaves
-        self._straight.add(order)
+        orders = {o for o, _ in run}
+        self._straight.update(orders)
         self._room_target = RoomTarget((xy, stop), None, out, order=order, mouth=False)
         self._progress = max(self._progress, order)
         for i, p in enumerate(self._by_position):
-            if p.order == order:
-                self._used.add(i)  # its turn is made at the end of the way across
+            if p.order in orders:
+                self._used.add(i)  # passed on the way across; its turn is made at its end
         log.debug("replay: straight across the room at %s to %s", _fmt(xy), _fmt(stop))
         return True
 
@@ -400,11 +422,13 @@ class ReplayPlan:
         exploring entered it by — ``past_m`` to ``max_along_m`` past that mouth along the way
         in, within ``max_off_m`` of its line and ``max_heading_deg`` of its heading, or within
         ``near_m`` of the mouth heading any way (turned in a bend there) — and not crossed
-        yet; None: none (a start room, whose spawn is no mouth, never is)."""
-        if self._room_target is not None:
-            return None
+        yet, with no turn of the way before it still to make; None: none (a start room, whose
+        spawn is no mouth, never is). Asked from the corridor states only: a room being crossed
+        then is one ToMouth was left for BackOff, not out by its mouth (EMC pick 5 s652369:
+        backed off twice in the start room, that room stayed the target, the way's next room
+        was never due, and the replay drove round a loop beside it: 1.51 x)."""
         for i, room in enumerate(self.rooms):
-            if i in self._rooms_used or room.entry_heading is None:
+            if i in self._rooms_used or room.entry_heading is None or self._turns_before(room):
                 continue
             axis = room.entry_heading * 0.5 * math.pi
             off = math.remainder(heading_rad - axis, 2.0 * math.pi)
@@ -419,6 +443,19 @@ class ReplayPlan:
                 return i
         return None
 
+    def _turns_before(self, room: RoomTarget) -> bool:
+        # The way turns (or crosses a room) at a hop after the last one driven and before the
+        # one it enters ``room`` at: PICO is not on the way into it yet, whatever its position
+        # says. Straight after a corner, 1.2 m past a crossing of the way (a room's entry)
+        # five turns further on, through the wall between: ToMouth drove at the wall, Safety
+        # four times, ShortcutFailed, lost (EMC pick 8 s987299 s0: 3.20 x).
+        if self.way is None:
+            return False
+        for hop in self.way.hops[self._progress + 1 : room.first]:
+            if hop.enters is not None and (hop.leaves != hop.enters or hop.leaves == ACROSS):
+                return True
+        return False
+
     def cross_room(self, index: int) -> None:
         """Cross the way's room ``index`` (``room_due``) to its mouth now."""
         self._rooms_used.add(index)
@@ -428,11 +465,10 @@ class ReplayPlan:
 
     def room_ahead(self) -> list[tuple[int, int, XY]]:
         """(room, track index, point) of the way's next room when the next place the way
-        passes is where it is entered (no crossing to turn at before it; not the start room),
-        and PICO is not crossing one: what ``cross_room_from`` can cut across to (its first
-        point, the node entered by, and its mouth end not included)."""
-        if self._room_target is not None:
-            return []
+        passes is where it is entered (no crossing to turn at before it; not the start room):
+        what ``cross_room_from`` can cut across to (its first point, the node entered by, and
+        its mouth end not included). Asked from the corridor states only (a room being crossed
+        then was left for BackOff: ``room_due``)."""
         toward = next((o for o, _ in self._stops if o > self._progress), None)
         for i, room in enumerate(self.rooms):
             if i in self._rooms_used or room.first != toward or room.first == 0:
