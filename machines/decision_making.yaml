@@ -168,7 +168,8 @@ transitions:
   # (with dropouts every Safety near a crossing made a phantom node in the Mapper).
   - name: LaserBlind
     source: [DriveSafe_Normal, DriveSafe_EnterCrossing, DriveSafe_ExitCrossing, DriveSafe_Room,
-             DriveSafe_RoomTurn, DriveSafe_CrossRoom, DriveSafe_ToMouth, DriveSafe_RoomLook,
+             DriveSafe_RoomTurn, DriveSafe_MouthTurn, DriveSafe_CrossRoom, DriveSafe_ToMouth,
+             DriveSafe_RoomLook,
              DriveSafe_ToSign, DriveSafe_SignTurn, DriveSafe_SignLane, Exit]
     dest: Blind
     conditions: [view_unusable]

@@ -56,6 +56,8 @@ defaults:
   # only where PICO drives near its middle, so the same mouth is met up to ~1 m apart.
   leave_room: &mouth {along_m: 1.2, angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
   at_dead_mouth: *mouth
+  into_dead_mouth: {<<: *mouth, path_rooms: true}
+  skip_mouth: *mouth
   # A room entered by a way none of its mouths was recorded at is a room on the path again
   # when where PICO drove in it passes within track_tolerance_m of the entry (the wall track
   # runs distance_m off the walls, across each mouth): its known mouths are dead ends from here.
@@ -182,6 +184,18 @@ states:
 
   - name: RoomTurn
     description: Round a free-standing wall — turn away from it on the spot ...
+    drive: 1
+    controller: turn_in_place
+    params:
+      angular_speed_rps: 0.8
+      min_angular_rps: 0.25
+      slow_within_deg: 25.0
+    during: [trace_room]
+
+  - name: MouthTurn
+    description: >-
+      Turn back on the spot in a mouth whose corridor is known (dead ends only, or a loop back
+      onto the path), then follow the wall again: its other side leads on past the mouth.
     drive: 1
     controller: turn_in_place
     params:
@@ -550,6 +564,31 @@ transitions:
     conditions:
       - {name: wall_ahead, params: {distance_m: 0.35, half_deg: 20.0}}
     before: [forget_room_track]
+
+  # Following the wall out of the room into a corridor known already — one of its mouths that
+  # led to dead ends only, entered the way it was left by, or a mouth of a room lower on the
+  # path (this room is that one again: EMC pick 9 s918848, the start room re-entered by a way
+  # none of its mouths was recorded at, its one unexplored mouth passed by in Enter Crossing,
+  # the wall track took the loop through the explored west part round again and again):
+  # turn back, the wall's other side leads on past the mouth.
+  - name: DeadMouthAhead
+    source: Room
+    dest: MouthTurn
+    conditions:
+      - name: corridor_of_any_width
+        params: {angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
+      - {name: followed_at_least, params: {distance_m: 0.5, sample_m: 0.25}}
+      - into_dead_mouth
+    before:
+      - skip_mouth  # the room keeps it (driving out of it again is no new mouth); turn: back
+      - start_turn
+  - name: MouthTurned
+    source: MouthTurn
+    dest: Room
+    conditions:
+      - name: turn_complete
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+    before: [forget_room_track]  # the way back out runs beside the way in: no lap
 
   # A wall pair again: a corridor leaves the room here. Any width: the remembered one is the
   # last corridor's, not this one's.

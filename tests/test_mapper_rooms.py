@@ -207,3 +207,43 @@ def test_a_dead_mouth_is_met_anywhere_along_its_corridor_up_to_its_end() -> None
     assert m.at_dead_mouth((4.1, 5.5), heading_rad=UP)  # 2.5 m in: the same mouth
     assert not m.at_dead_mouth((4.1, 7.5), heading_rad=UP)  # beyond its end: not
     assert not m.at_dead_mouth((5.0, 5.5), heading_rad=UP)  # another corridor beside it
+
+
+def test_driving_into_a_dead_mouth_the_way_it_was_left_by_is_not_worth_following() -> None:
+    # Room's wall track into a mouth that led to dead ends only: turn back (MouthTurn); driving
+    # out of it (the corridor just driven back out of) is no such mouth.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP)  # in again, the way it was left by
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=DOWN)  # back out of it
+    assert not m.into_dead_mouth((6.0, 3.2), heading_rad=UP)  # a mouth not met yet
+
+
+def test_a_mouth_of_a_room_lower_on_the_path_leads_round_a_loop() -> None:
+    # EMC pick 9 s918848: the start room left by its east mouth, the loop through the west part
+    # back into the same room by a way none of its mouths nor its track was recorded at — a
+    # room of its own on top. Its wall track out by the start room's east mouth again is the
+    # loop once more: turn back (skip_mouth keeps it), on along the wall to its other mouth.
+    m = Mapper("right_first")
+    m.reset(start_xy=(3.4, 1.8), start_yaw_rad=UP)
+    m.enter_room((3.4, 1.8), heading_rad=UP)  # spawned in a room
+    m.mouth_along_m = 1.2
+    m.leave_room((5.1, 0.43), heading_rad=LEFT)  # its east mouth, seen in the corridor west
+    m.arrive([3, 0, 0, 1], (5.7, 0.4), heading_rad=RIGHT)  # round the loop ...
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (5.7, 1.7), heading_rad=UP)
+    m.turned(m.choose())
+    m.enter_room((4.2, 2.75), heading_rad=LEFT)  # ... into the same room, far from its track
+    assert len(m._nodes) == 4 and m._nodes[-1].room
+    assert m.into_dead_mouth((5.04, 0.36), heading_rad=LEFT)  # out by the east mouth again
+    assert not m.into_dead_mouth((5.04, 0.36), heading_rad=LEFT, path_rooms=False)
+    assert not m.into_dead_mouth((3.5, 3.4), heading_rad=UP)  # its north mouth: explore it
+    m.skip_mouth((5.04, 0.36), heading_rad=LEFT)
+    top = m._nodes[-1]
+    assert [mo.state for mo in top.mouths] == [CAME_FROM, DEAD_END]
+    assert m.at_dead_mouth((5.04, 0.36), heading_rad=RIGHT)  # back out of it: on along the wall
+    m.leave_room((3.5, 3.4), heading_rad=UP)
+    assert top.mouths[-1].state == CURRENT and len(m._nodes) == 4

@@ -394,6 +394,26 @@ def leave_room(
         mapper.leave_room(middle or xy, heading_rad=yaw)
 
 
+@library.action("skip_mouth")
+def skip_mouth(
+    pico: Pico,
+    along_m: float = 1.2,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> None:
+    """PICO turns back out of a mouth ``into_dead_mouth`` found (``memory.turn_choice``: back,
+    for ``start_turn``/``turn_complete``): the room keeps it as a dead mouth (driving out of it
+    again is no new one), placed as ``leave_room`` places mouths."""
+    pico.memory.turn_choice = "back"
+    mapper = pico.mapper
+    if mapper is not None:
+        xy, yaw = _odometry(pico)
+        middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+        mapper.mouth_along_m = float(along_m)
+        mapper.skip_mouth(middle or xy, heading_rad=yaw)
+
+
 @library.action("count")
 def count(pico: Pico, counter: str = "back_offs") -> None:
     """Add one to ``memory.counts[counter]`` (``retries_left`` bounds it)."""

@@ -377,6 +377,22 @@ class Mapper(RoomMapping):
         heading = None if heading_rad is None else heading_index(heading_rad)
         return super().at_dead_mouth(xy, tolerance_m, heading)
 
+    def into_dead_mouth(  # type: ignore[override]
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+    ) -> bool:
+        """See :meth:`RoomMapping.into_dead_mouth`; ``heading_rad`` odometry yaw."""
+        return super().into_dead_mouth(xy, heading_index(heading_rad), tolerance_m, path_rooms)
+
+    def skip_mouth(  # type: ignore[override]
+        self, xy: XY, heading_rad: float, tolerance_m: float | None = None
+    ) -> None:
+        """See :meth:`RoomMapping.skip_mouth`; ``heading_rad`` odometry yaw."""
+        super().skip_mouth(xy, heading_index(heading_rad), tolerance_m)
+
     def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room: the graph's room passage gets the point (tracks
         ``join_m`` apart are joined: :meth:`MapGraph.trace`); the room on top keeps it too, a

@@ -127,6 +127,19 @@ class CrossingMap(Protocol):
         """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only
         (PICO heading ``heading_rad``, odometry yaw: the mouth's axis)."""
 
+    def into_dead_mouth(
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+    ) -> bool:
+        """Whether PICO at ``xy`` heading ``heading_rad`` drives out of the room it is in into a
+        corridor that led to dead ends, or round a loop onto the path (a room lower on it)."""
+
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
+        """PICO turns back at ``xy`` (``into_dead_mouth``): the room keeps it as a dead mouth."""
+
     def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room (every tick there): what exploring drove across it."""
 

@@ -554,6 +554,18 @@ class ReplayPlan:
     ) -> bool:
         return False  # a replay knows no dead mouths: its way has none
 
+    def into_dead_mouth(
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+    ) -> bool:
+        return False  # (as at_dead_mouth)
+
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
+        """A replay keeps no mouths."""
+
     def poses(self) -> list[list[float] | None]:
         return []  # the summary's final_map_poses are exploring's
 

@@ -47,6 +47,7 @@ class Mouth:
     state: int  # CAME_FROM, CURRENT or DEAD_END
     axis: int | None = None  # its corridor's axis: 0 along odometry's x, 1 along y; None unknown
     end: XY | None = None  # where its corridor ended, when straight on from the mouth (a dead end)
+    heading: int | None = None  # the way PICO left the room by it (quarter turns); None unknown
 
 
 def mouth_distance(
@@ -127,6 +128,54 @@ class RoomMapping:
         i = nearest_mouth(top.mouths, (float(xy[0]), float(xy[1])), tol, axis, self.mouth_along_m)
         return i is not None and top.mouths[i].state == DEAD_END
 
+    def into_dead_mouth(
+        self, xy: XY, heading: int, tolerance_m: float | None = None, path_rooms: bool = True
+    ) -> bool:
+        """Whether PICO, at ``xy`` heading ``heading`` (quarter turns), is driving out of the
+        room on top into a corridor it need not explore: a mouth of that room that led to dead
+        ends only, entered the way it was left by (not the corridor just driven back out of),
+        or — with ``path_rooms``, the room on top having no mouth there — a mouth of a room
+        lower on the path, the way that room was left by it or entered by it: the room on top
+        is that room again, entered by a way neither its mouths nor its track were recorded at,
+        and the corridor leads round a loop back onto the path (explored when it is popped down
+        to). Following the wall into it would drive the loop or the dead ends again."""
+        top = self._nodes[-1] if self._nodes else None
+        if top is None or not top.room:
+            return False
+        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
+        at = (float(xy[0]), float(xy[1]))
+        axis = heading % 2
+        i = nearest_mouth(top.mouths, at, tol, axis, self.mouth_along_m)
+        if i is not None:
+            mouth = top.mouths[i]
+            return mouth.state == DEAD_END and mouth.heading == heading
+        if not path_rooms:
+            return False
+        for node in self._nodes[:-1]:
+            if not node.room:
+                continue
+            j = nearest_mouth(node.mouths, at, tol, axis, self.mouth_along_m)
+            if j is None:
+                continue
+            mouth = node.mouths[j]
+            # left by it the same way, or entered by it (came from) the opposite way
+            way = mouth.heading if mouth.state != CAME_FROM else None
+            if way == heading or (mouth.state == CAME_FROM and mouth.axis == axis):
+                return True
+        return False
+
+    def skip_mouth(self, xy: XY, heading: int, tolerance_m: float | None = None) -> None:
+        """PICO turns back at ``xy`` (``into_dead_mouth``): the room on top keeps the mouth as
+        one that led to dead ends, so that driving out of it again is no new mouth either."""
+        top = self._nodes[-1] if self._nodes else None
+        if top is None or not top.room:
+            return
+        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
+        at = (float(xy[0]), float(xy[1]))
+        if nearest_mouth(top.mouths, at, tol, heading % 2, self.mouth_along_m) is None:
+            top.mouths.append(Mouth(at, DEAD_END, heading % 2, heading=heading))
+            log.debug("mapper: mouth at %s leads round a loop onto the path: skipped", at)
+
     def enter_room(self, entry_xy: XY, heading: int | None = None) -> None:
         """Drive Safe is in a room, entered by ``entry_xy`` (where the corridor ended) heading
         ``heading`` (quarter turns; the entry mouth's axis)."""
@@ -154,7 +203,7 @@ class RoomMapping:
             # top, but with every mouth the known one has, each a dead end from here — those
             # led to dead ends, or back onto the path (explored when it is popped down to).
             # Else each was explored again.
-            mouths += [Mouth(m.xy, DEAD_END, m.axis, m.end) for m in known.mouths]
+            mouths += [Mouth(m.xy, DEAD_END, m.axis, m.end, m.heading) for m in known.mouths]
         room = _Node([0, 0, 0, 0], 0, entry, room=True, mouths=mouths)
         self._nodes.append(room)
         self._awaiting = False
@@ -176,7 +225,7 @@ class RoomMapping:
             self._pop()  # type: ignore[attr-defined]
             return
         if i is None:
-            top.mouths.append(Mouth(xy, CURRENT, axis))
+            top.mouths.append(Mouth(xy, CURRENT, axis, heading=heading))
             i = len(top.mouths) - 1
         else:  # a mouth met before (the walls walked round again): explore it again
             top.mouths[i].state = CURRENT
