@@ -56,7 +56,9 @@ defaults:
   # only where PICO drives near its middle, so the same mouth is met up to ~1 m apart.
   leave_room: &mouth {along_m: 1.2, angle_tolerance_deg: 15.0, max_distance_m: 1.0, foot_span_deg: 10.0}
   at_dead_mouth: *mouth
-  into_dead_mouth: {<<: *mouth, path_rooms: true}
+  # ... at most max_turns times per room node (a way back recorded where it is not met again:
+  # every mouth dead, none the one it came in by — EMC pick 9 s721014 circled a small room)
+  into_dead_mouth: {<<: *mouth, path_rooms: true, max_turns: 2}
   skip_mouth: *mouth
   # A room entered by a way none of its mouths was recorded at is a room on the path again
   # when where PICO drove in it passes within track_tolerance_m of the entry (the wall track

@@ -247,3 +247,18 @@ def test_a_mouth_of_a_room_lower_on_the_path_leads_round_a_loop() -> None:
     assert m.at_dead_mouth((5.04, 0.36), heading_rad=RIGHT)  # back out of it: on along the wall
     m.leave_room((3.5, 3.4), heading_rad=UP)
     assert top.mouths[-1].state == CURRENT and len(m._nodes) == 4
+
+
+def test_turning_back_in_known_mouths_is_bounded_per_room() -> None:
+    # A room whose way back was recorded where it is not met again (every mouth dead, none the
+    # one it came in by) would be circled for ever: after max_turns the wall is followed again.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    for _ in range(2):
+        assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2)
+        m.skip_mouth((4.0, 3.2), heading_rad=UP)
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2)
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=3)

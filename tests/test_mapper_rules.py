@@ -451,3 +451,23 @@ def test_open_space_through_several_openings_leaves_the_choice_among_them_to_the
     m2 = Mapper("right_first")
     m2.arrive([3, 1, 1, 1], (0.0, 2.0))
     assert m2.choose(prefer=["ahead", "left"]) == "ahead"
+
+
+def test_open_space_seen_through_a_branch_recorded_as_wall_is_taken_first() -> None:
+    # EMC pick 8 s118777: a crossing recorded from a spot the way out was not in view from;
+    # back at it from another side the laser sees open space through that branch: take it.
+    def back_at_the_crossing() -> Mapper:
+        m = Mapper("right_first")
+        m.reset(start_xy=(0.0, 0.0), start_yaw_rad=np.pi / 2)
+        m.arrive([3, 1, 1, 0], (0.0, 2.0), heading_rad=np.pi / 2)  # right and ahead open
+        assert m.choose() == "right"
+        m.turned("right")
+        m.dead_end((2.0, 2.0), heading_rad=0.0)
+        m.arrive([3, 1, 1, 1], (0.3, 2.0), heading_rad=np.pi)  # back, west: the gap ahead
+        return m
+
+    m = back_at_the_crossing()
+    m.open_seen("ahead")
+    assert m.choose(prefer=["ahead"]) == "ahead"
+    m2 = back_at_the_crossing()  # without: the recorded wall stays one, the strategy's right
+    assert m2.choose(prefer=["ahead"]) == "right"

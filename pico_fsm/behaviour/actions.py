@@ -205,6 +205,9 @@ def choose_direction(
             if prefer_open_space
             else []
         )
+        for side in prefer:  # the way out in view through an opening of this crossing: open
+            if side in options:
+                mapper.open_seen(side)
         if sign is not None and not set(prefer) & set(options):  # open space comes first
             prefer = [sign[0]]
         try:

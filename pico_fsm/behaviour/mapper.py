@@ -89,6 +89,7 @@ class _Node:
     mouths: list[Mouth] = field(default_factory=list)  # a room's branches
     track: list[XY] = field(default_factory=list)  # a room's: where PICO drove in it (odometry)
     current_mouth: int | None = None  # the one being explored
+    mouth_turns: int = 0  # a room's: times PICO turned back in a known mouth (skip_mouth)
 
     def behind(self) -> int:
         return (self.frame + 2) % 4
@@ -260,6 +261,24 @@ class Mapper(RoomMapping):
         self._push(arrival, xy, back=CAME_FROM)
         log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
 
+    def open_seen(self, direction: str) -> None:
+        """At the crossing arrived at, the laser sees open space — the way out — through
+        ``direction`` (right / ahead / left), an opening of the crossing seen now that its node
+        has as a wall: recorded from another spot (returned to from another side, a crossing
+        first seen from its corner), the way out was not in view then. It is open now, for
+        ``choose`` to prefer (EMC pick 8 s118777: back at the T below the exit, the node
+        recorded west of the gap, PICO turned south and explored the rest of the maze first)."""
+        if not self._awaiting or self._loop_uturn or self._room_pass or not self._nodes:
+            return
+        node = self._nodes[-1]
+        if node.room or direction not in SLOT or direction == "back":
+            return
+        d = absolute(node.frame, SLOT[direction])
+        if node.cells[d] == WALL:
+            node.cells[d] = OPEN
+            self._choice = None
+            log.debug("mapper: open space seen %s at %s: open", direction, node.code())
+
     def choose(self, strategy: str | None = None, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the current node: an unexplored opening, else back.
 
@@ -377,17 +396,19 @@ class Mapper(RoomMapping):
         heading = None if heading_rad is None else heading_index(heading_rad)
         return super().at_dead_mouth(xy, tolerance_m, heading)
 
-    def into_dead_mouth(  # type: ignore[override]
+    def into_dead_mouth(
         self,
         xy: XY,
         heading_rad: float,
         tolerance_m: float | None = None,
         path_rooms: bool = True,
+        max_turns: int = 2,
     ) -> bool:
         """See :meth:`RoomMapping.into_dead_mouth`; ``heading_rad`` odometry yaw."""
-        return super().into_dead_mouth(xy, heading_index(heading_rad), tolerance_m, path_rooms)
+        heading = heading_index(heading_rad)
+        return super().into_dead_mouth(xy, heading, tolerance_m, path_rooms, max_turns)
 
-    def skip_mouth(  # type: ignore[override]
+    def skip_mouth(
         self, xy: XY, heading_rad: float, tolerance_m: float | None = None
     ) -> None:
         """See :meth:`RoomMapping.skip_mouth`; ``heading_rad`` odometry yaw."""

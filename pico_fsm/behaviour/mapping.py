@@ -96,6 +96,10 @@ class CrossingMap(Protocol):
         """At the crossing just arrived at, the laser shows the way free ``depths[d]`` m along
         absolute direction ``d`` (quarter turns), seen from ``from_xy``."""
 
+    def open_seen(self, direction: str) -> None:
+        """At the crossing arrived at, the laser sees open space through ``direction``, an
+        opening of the crossing now: open, whatever was recorded there before."""
+
     def choose(self, strategy: str | None = None, *, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the crossing arrived at (the same until the next arrive)."""
 
@@ -133,6 +137,7 @@ class CrossingMap(Protocol):
         heading_rad: float,
         tolerance_m: float | None = None,
         path_rooms: bool = True,
+        max_turns: int = 2,
     ) -> bool:
         """Whether PICO at ``xy`` heading ``heading_rad`` drives out of the room it is in into a
         corridor that led to dead ends, or round a loop onto the path (a room lower on it)."""

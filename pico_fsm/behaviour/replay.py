@@ -237,6 +237,9 @@ class ReplayPlan:
     def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
         """A replay maps nothing."""
 
+    def open_seen(self, direction: str) -> None:
+        """A replay follows its plan (open space ahead of it ends the run anyway)."""
+
     def choose(
         self,
         strategy: str | None = None,
@@ -560,6 +563,7 @@ class ReplayPlan:
         heading_rad: float,
         tolerance_m: float | None = None,
         path_rooms: bool = True,
+        max_turns: int = 2,
     ) -> bool:
         return False  # (as at_dead_mouth)
 

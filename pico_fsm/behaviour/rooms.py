@@ -129,7 +129,12 @@ class RoomMapping:
         return i is not None and top.mouths[i].state == DEAD_END
 
     def into_dead_mouth(
-        self, xy: XY, heading: int, tolerance_m: float | None = None, path_rooms: bool = True
+        self,
+        xy: XY,
+        heading: int,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+        max_turns: int = 2,
     ) -> bool:
         """Whether PICO, at ``xy`` heading ``heading`` (quarter turns), is driving out of the
         room on top into a corridor it need not explore: a mouth of that room that led to dead
@@ -138,9 +143,12 @@ class RoomMapping:
         lower on the path, the way that room was left by it or entered by it: the room on top
         is that room again, entered by a way neither its mouths nor its track were recorded at,
         and the corridor leads round a loop back onto the path (explored when it is popped down
-        to). Following the wall into it would drive the loop or the dead ends again."""
+        to). Following the wall into it would drive the loop or the dead ends again. At most
+        ``max_turns`` times per room node (``skip_mouth`` counts them): a room whose way back
+        was recorded where it is not met again (every mouth dead, none the one it came in by)
+        would be circled for ever; after that the wall is followed into such mouths again."""
         top = self._nodes[-1] if self._nodes else None
-        if top is None or not top.room:
+        if top is None or not top.room or top.mouth_turns >= max_turns:
             return False
         tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
         at = (float(xy[0]), float(xy[1]))
@@ -170,6 +178,7 @@ class RoomMapping:
         top = self._nodes[-1] if self._nodes else None
         if top is None or not top.room:
             return
+        top.mouth_turns += 1
         tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
         at = (float(xy[0]), float(xy[1]))
         if nearest_mouth(top.mouths, at, tol, heading % 2, self.mouth_along_m) is None:
