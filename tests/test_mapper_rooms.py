@@ -262,3 +262,27 @@ def test_turning_back_in_known_mouths_is_bounded_per_room() -> None:
         m.skip_mouth((4.0, 3.2), heading_rad=UP)
     assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2)
     assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=3)
+
+
+def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -> None:
+    # EMC pick 9 s721014: a room beginning right at a corner (its entry recorded beyond it);
+    # the wall track drives back out through the corner and the crossing before it to the
+    # node below them, by the branch that led to the room: done with them all (as by the
+    # room's came-from mouth), back at that node with its branch 4 — not a loop to turn back
+    # from into the room again.
+    m = Mapper("right_first")
+    m.reset(start_xy=(0.0, 0.0), start_yaw_rad=UP)
+    m.arrive([3, 0, 0, 1], (0.0, 2.0), heading_rad=UP)  # a left corner: west
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (-2.0, 2.0), heading_rad=LEFT)  # a left corner again: south
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (-2.0, 0.0), heading_rad=DOWN)  # and east, into a room at once
+    m.turned(m.choose())
+    m.enter_room((-1.0, 0.0), heading_rad=RIGHT)
+    assert len(m._nodes) == 5
+    m.leave_room((-2.0, 0.8), heading_rad=UP)  # out north, through the corner it came by ...
+    m.arrive([3, 1, 0, 0], (-1.9, 2.0), heading_rad=UP)  # ... to the corner before it
+    assert len(m._nodes) == 3 and not m.loops and not m.returning
+    below = m._nodes[-1]
+    assert below.cells[3] == DEAD_END  # its south branch (to the room): dead ends only
+    assert m.choose() == "right"  # back east, the way it first came

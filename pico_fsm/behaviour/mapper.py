@@ -408,9 +408,7 @@ class Mapper(RoomMapping):
         heading = heading_index(heading_rad)
         return super().into_dead_mouth(xy, heading, tolerance_m, path_rooms, max_turns)
 
-    def skip_mouth(
-        self, xy: XY, heading_rad: float, tolerance_m: float | None = None
-    ) -> None:
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
         """See :meth:`RoomMapping.skip_mouth`; ``heading_rad`` odometry yaw."""
         super().skip_mouth(xy, heading_index(heading_rad), tolerance_m)
 
@@ -579,6 +577,27 @@ class Mapper(RoomMapping):
         top = self._nodes[-1]
         node = self._nodes[closure.node_index]
         entered = (self._heading + 2) % 4  # the branch of the known node PICO came in by
+        between = self._nodes[closure.node_index + 1 : -1]
+        if (
+            top.room
+            and node.cells[entered] == CURRENT
+            and all(not n.room and OPEN not in n.cells for n in between)
+        ):
+            # Out of the room on top back to a node below it by the branch that led there, past
+            # the nodes between (none with a way left to explore): the room was left by the way
+            # it was entered, its entry recorded where it was not met again (a room beginning
+            # right at a corner: EMC pick 9 s721014, the wall track drove back through the
+            # corner and the crossing before it). Done with them all, as by the room's
+            # came-from mouth; back at that node, its branch 4.
+            for n in between:
+                if not n.start and n.position is not None:
+                    self._done.append(n)
+            del self._nodes[closure.node_index + 1 :]
+            node.cells[entered] = DEAD_END
+            node.frame = self._heading
+            self._returning, self._awaiting, self._choice = False, True, None
+            log.debug("mapper: room left by the way it was entered: back at %s", node.code())
+            return
         # The passage just driven closes a loop: a dead end at this end — for a room on top, the
         # mouth it left by (else that mouth stayed "being explored", and leaving the room by it
         # again closed the same loop again, for ever).
