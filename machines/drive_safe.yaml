@@ -58,7 +58,10 @@ defaults:
   at_dead_mouth: *mouth
   # ... at most max_turns times per room node (a way back recorded where it is not met again:
   # every mouth dead, none the one it came in by — EMC pick 9 s721014 circled a small room)
-  into_dead_mouth: {<<: *mouth, path_rooms: true, max_turns: 2}
+  # own_mouths: also at the room's own dead mouths — off: a room known again by its track has
+  # the known one's mouths as dead copies, one beside the way it came in by (EMC pick 8
+  # s987276: turned back there, circled the room ~300 s, timeout; off it exits, ratio 5.46).
+  into_dead_mouth: {<<: *mouth, path_rooms: true, max_turns: 2, own_mouths: false}
   skip_mouth: *mouth
   # A room entered by a way none of its mouths was recorded at is a room on the path again
   # when where PICO drove in it passes within track_tolerance_m of the entry (the wall track

@@ -217,9 +217,10 @@ def test_driving_into_a_dead_mouth_the_way_it_was_left_by_is_not_worth_following
     m.leave_room((4.0, 3.0), heading_rad=UP)
     m.dead_end((4.0, 4.0), heading_rad=UP)
     m.enter_room((4.0, 3.0), heading_rad=DOWN)
-    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP)  # in again, the way it was left by
-    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=DOWN)  # back out of it
-    assert not m.into_dead_mouth((6.0, 3.2), heading_rad=UP)  # a mouth not met yet
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, own_mouths=True)  # in, as left by
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=DOWN, own_mouths=True)  # back out
+    assert not m.into_dead_mouth((6.0, 3.2), heading_rad=UP, own_mouths=True)  # not met yet
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP)  # own mouths off (the YAML's)
 
 
 def test_a_mouth_of_a_room_lower_on_the_path_leads_round_a_loop() -> None:
@@ -258,10 +259,10 @@ def test_turning_back_in_known_mouths_is_bounded_per_room() -> None:
     m.dead_end((4.0, 4.0), heading_rad=UP)
     m.enter_room((4.0, 3.0), heading_rad=DOWN)
     for _ in range(2):
-        assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2)
+        assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2, own_mouths=True)
         m.skip_mouth((4.0, 3.2), heading_rad=UP)
-    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2)
-    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=3)
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2, own_mouths=True)
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=3, own_mouths=True)
 
 
 def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -> None:

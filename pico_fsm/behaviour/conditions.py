@@ -386,11 +386,13 @@ def into_dead_mouth(
     foot_span_deg: float = 10.0,
     path_rooms: bool = True,
     max_turns: int = 2,
+    own_mouths: bool = False,
 ) -> bool:
     """PICO drives out of the room it is in into a corridor not worth following the wall
-    through: a mouth of the room that led to dead ends only, entered the way it was left by,
-    or (``path_rooms``) a mouth of a room lower on the Mapper's path — the room it is in is that
-    one again, and the corridor leads round a loop (``RoomMapping.into_dead_mouth``). Matched
+    through: (``own_mouths``) a mouth of the room that led to dead ends only, entered the way
+    it was left by, or (``path_rooms``) a mouth of a room lower on the Mapper's path — the room
+    it is in is that one again, and the corridor leads round a loop
+    (``RoomMapping.into_dead_mouth``). Matched
     as ``leave_room`` records mouths (the corridor's centre line beside PICO). At most
     ``max_turns`` times per room (a way back recorded where it is not met again: circled for
     ever), then the wall is followed into such mouths as before."""
@@ -402,7 +404,11 @@ def into_dead_mouth(
     at = xy or (p.odometry.x, p.odometry.y)
     return bool(
         mapper.into_dead_mouth(
-            at, p.odometry.yaw, path_rooms=bool(path_rooms), max_turns=int(max_turns)
+            at,
+            p.odometry.yaw,
+            path_rooms=bool(path_rooms),
+            max_turns=int(max_turns),
+            own_mouths=bool(own_mouths),
         )
     )
 

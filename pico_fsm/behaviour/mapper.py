@@ -403,10 +403,11 @@ class Mapper(RoomMapping):
         tolerance_m: float | None = None,
         path_rooms: bool = True,
         max_turns: int = 2,
+        own_mouths: bool = False,
     ) -> bool:
         """See :meth:`RoomMapping.into_dead_mouth`; ``heading_rad`` odometry yaw."""
         heading = heading_index(heading_rad)
-        return super().into_dead_mouth(xy, heading, tolerance_m, path_rooms, max_turns)
+        return super().into_dead_mouth(xy, heading, tolerance_m, path_rooms, max_turns, own_mouths)
 
     def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
         """See :meth:`RoomMapping.skip_mouth`; ``heading_rad`` odometry yaw."""

@@ -138,6 +138,7 @@ class CrossingMap(Protocol):
         tolerance_m: float | None = None,
         path_rooms: bool = True,
         max_turns: int = 2,
+        own_mouths: bool = False,
     ) -> bool:
         """Whether PICO at ``xy`` heading ``heading_rad`` drives out of the room it is in into a
         corridor that led to dead ends, or round a loop onto the path (a room lower on it)."""

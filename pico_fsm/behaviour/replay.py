@@ -564,6 +564,7 @@ class ReplayPlan:
         tolerance_m: float | None = None,
         path_rooms: bool = True,
         max_turns: int = 2,
+        own_mouths: bool = False,
     ) -> bool:
         return False  # (as at_dead_mouth)
 

@@ -135,11 +135,13 @@ class RoomMapping:
         tolerance_m: float | None = None,
         path_rooms: bool = True,
         max_turns: int = 2,
+        own_mouths: bool = False,
     ) -> bool:
         """Whether PICO, at ``xy`` heading ``heading`` (quarter turns), is driving out of the
-        room on top into a corridor it need not explore: a mouth of that room that led to dead
-        ends only, entered the way it was left by (not the corridor just driven back out of),
-        or — with ``path_rooms``, the room on top having no mouth there — a mouth of a room
+        room on top into a corridor it need not explore: with ``own_mouths``, a mouth of that
+        room that led to dead ends only, entered the way it was left by (not the corridor just
+        driven back out of), or — with ``path_rooms``, the room on top having no mouth there —
+        a mouth of a room
         lower on the path, the way that room was left by it or entered by it: the room on top
         is that room again, entered by a way neither its mouths nor its track were recorded at,
         and the corridor leads round a loop back onto the path (explored when it is popped down
@@ -156,7 +158,7 @@ class RoomMapping:
         i = nearest_mouth(top.mouths, at, tol, axis, self.mouth_along_m)
         if i is not None:
             mouth = top.mouths[i]
-            return mouth.state == DEAD_END and mouth.heading == heading
+            return own_mouths and mouth.state == DEAD_END and mouth.heading == heading
         if not path_rooms:
             return False
         for node in self._nodes[:-1]:
