@@ -207,3 +207,83 @@ def test_a_dead_mouth_is_met_anywhere_along_its_corridor_up_to_its_end() -> None
     assert m.at_dead_mouth((4.1, 5.5), heading_rad=UP)  # 2.5 m in: the same mouth
     assert not m.at_dead_mouth((4.1, 7.5), heading_rad=UP)  # beyond its end: not
     assert not m.at_dead_mouth((5.0, 5.5), heading_rad=UP)  # another corridor beside it
+
+
+def test_driving_into_a_dead_mouth_the_way_it_was_left_by_is_not_worth_following() -> None:
+    # Room's wall track into a mouth that led to dead ends only: turn back (MouthTurn); driving
+    # out of it (the corridor just driven back out of) is no such mouth.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, own_mouths=True)  # in, as left by
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=DOWN, own_mouths=True)  # back out
+    assert not m.into_dead_mouth((6.0, 3.2), heading_rad=UP, own_mouths=True)  # not met yet
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP)  # own mouths off (the YAML's)
+
+
+def test_a_mouth_of_a_room_lower_on_the_path_leads_round_a_loop() -> None:
+    # EMC pick 9 s918848: the start room left by its east mouth, the loop through the west part
+    # back into the same room by a way none of its mouths nor its track was recorded at — a
+    # room of its own on top. Its wall track out by the start room's east mouth again is the
+    # loop once more: turn back (skip_mouth keeps it), on along the wall to its other mouth.
+    m = Mapper("right_first")
+    m.reset(start_xy=(3.4, 1.8), start_yaw_rad=UP)
+    m.enter_room((3.4, 1.8), heading_rad=UP)  # spawned in a room
+    m.mouth_along_m = 1.2
+    m.leave_room((5.1, 0.43), heading_rad=LEFT)  # its east mouth, seen in the corridor west
+    m.arrive([3, 0, 0, 1], (5.7, 0.4), heading_rad=RIGHT)  # round the loop ...
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (5.7, 1.7), heading_rad=UP)
+    m.turned(m.choose())
+    m.enter_room((4.2, 2.75), heading_rad=LEFT)  # ... into the same room, far from its track
+    assert len(m._nodes) == 4 and m._nodes[-1].room
+    assert m.into_dead_mouth((5.04, 0.36), heading_rad=LEFT)  # out by the east mouth again
+    assert not m.into_dead_mouth((5.04, 0.36), heading_rad=LEFT, path_rooms=False)
+    assert not m.into_dead_mouth((3.5, 3.4), heading_rad=UP)  # its north mouth: explore it
+    m.skip_mouth((5.04, 0.36), heading_rad=LEFT)
+    top = m._nodes[-1]
+    assert [mo.state for mo in top.mouths] == [CAME_FROM, DEAD_END]
+    assert m.at_dead_mouth((5.04, 0.36), heading_rad=RIGHT)  # back out of it: on along the wall
+    m.leave_room((3.5, 3.4), heading_rad=UP)
+    assert top.mouths[-1].state == CURRENT and len(m._nodes) == 4
+
+
+def test_turning_back_in_known_mouths_is_bounded_per_room() -> None:
+    # A room whose way back was recorded where it is not met again (every mouth dead, none the
+    # one it came in by) would be circled for ever: after max_turns the wall is followed again.
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    for _ in range(2):
+        assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2, own_mouths=True)
+        m.skip_mouth((4.0, 3.2), heading_rad=UP)
+    assert not m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=2, own_mouths=True)
+    assert m.into_dead_mouth((4.0, 3.2), heading_rad=UP, max_turns=3, own_mouths=True)
+
+
+def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -> None:
+    # EMC pick 9 s721014: a room beginning right at a corner (its entry recorded beyond it);
+    # the wall track drives back out through the corner and the crossing before it to the
+    # node below them, by the branch that led to the room: done with them all (as by the
+    # room's came-from mouth), back at that node with its branch 4 — not a loop to turn back
+    # from into the room again.
+    m = Mapper("right_first")
+    m.reset(start_xy=(0.0, 0.0), start_yaw_rad=UP)
+    m.arrive([3, 0, 0, 1], (0.0, 2.0), heading_rad=UP)  # a left corner: west
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (-2.0, 2.0), heading_rad=LEFT)  # a left corner again: south
+    m.turned(m.choose())
+    m.arrive([3, 0, 0, 1], (-2.0, 0.0), heading_rad=DOWN)  # and east, into a room at once
+    m.turned(m.choose())
+    m.enter_room((-1.0, 0.0), heading_rad=RIGHT)
+    assert len(m._nodes) == 5
+    m.leave_room((-2.0, 0.8), heading_rad=UP)  # out north, through the corner it came by ...
+    m.arrive([3, 1, 0, 0], (-1.9, 2.0), heading_rad=UP)  # ... to the corner before it
+    assert len(m._nodes) == 3 and not m.loops and not m.returning
+    below = m._nodes[-1]
+    assert below.cells[3] == DEAD_END  # its south branch (to the room): dead ends only
+    assert m.choose() == "right"  # back east, the way it first came

@@ -205,6 +205,9 @@ def choose_direction(
             if prefer_open_space
             else []
         )
+        for side in prefer:  # the way out in view through an opening of this crossing: open
+            if side in options:
+                mapper.open_seen(side)
         if sign is not None and not set(prefer) & set(options):  # open space comes first
             prefer = [sign[0]]
         try:
@@ -392,6 +395,26 @@ def leave_room(
         middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
         mapper.mouth_along_m = float(along_m)  # the YAML's, not the default
         mapper.leave_room(middle or xy, heading_rad=yaw)
+
+
+@library.action("skip_mouth")
+def skip_mouth(
+    pico: Pico,
+    along_m: float = 1.2,
+    angle_tolerance_deg: float = 15.0,
+    max_distance_m: float = 1.0,
+    foot_span_deg: float = 10.0,
+) -> None:
+    """PICO turns back out of a mouth ``into_dead_mouth`` found (``memory.turn_choice``: back,
+    for ``start_turn``/``turn_complete``): the room keeps it as a dead mouth (driving out of it
+    again is no new one), placed as ``leave_room`` places mouths."""
+    pico.memory.turn_choice = "back"
+    mapper = pico.mapper
+    if mapper is not None:
+        xy, yaw = _odometry(pico)
+        middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+        mapper.mouth_along_m = float(along_m)
+        mapper.skip_mouth(middle or xy, heading_rad=yaw)
 
 
 @library.action("count")

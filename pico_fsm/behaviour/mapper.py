@@ -89,6 +89,7 @@ class _Node:
     mouths: list[Mouth] = field(default_factory=list)  # a room's branches
     track: list[XY] = field(default_factory=list)  # a room's: where PICO drove in it (odometry)
     current_mouth: int | None = None  # the one being explored
+    mouth_turns: int = 0  # a room's: times PICO turned back in a known mouth (skip_mouth)
 
     def behind(self) -> int:
         return (self.frame + 2) % 4
@@ -260,6 +261,24 @@ class Mapper(RoomMapping):
         self._push(arrival, xy, back=CAME_FROM)
         log.debug("mapper: new node %s at %s", self._nodes[-1].code(), xy)
 
+    def open_seen(self, direction: str) -> None:
+        """At the crossing arrived at, the laser sees open space — the way out — through
+        ``direction`` (right / ahead / left), an opening of the crossing seen now that its node
+        has as a wall: recorded from another spot (returned to from another side, a crossing
+        first seen from its corner), the way out was not in view then. It is open now, for
+        ``choose`` to prefer (EMC pick 8 s118777: back at the T below the exit, the node
+        recorded west of the gap, PICO turned south and explored the rest of the maze first)."""
+        if not self._awaiting or self._loop_uturn or self._room_pass or not self._nodes:
+            return
+        node = self._nodes[-1]
+        if node.room or direction not in SLOT or direction == "back":
+            return
+        d = absolute(node.frame, SLOT[direction])
+        if node.cells[d] == WALL:
+            node.cells[d] = OPEN
+            self._choice = None
+            log.debug("mapper: open space seen %s at %s: open", direction, node.code())
+
     def choose(self, strategy: str | None = None, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the current node: an unexplored opening, else back.
 
@@ -376,6 +395,23 @@ class Mapper(RoomMapping):
         """See :meth:`RoomMapping.at_dead_mouth`; ``heading_rad`` odometry yaw."""
         heading = None if heading_rad is None else heading_index(heading_rad)
         return super().at_dead_mouth(xy, tolerance_m, heading)
+
+    def into_dead_mouth(
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+        max_turns: int = 2,
+        own_mouths: bool = False,
+    ) -> bool:
+        """See :meth:`RoomMapping.into_dead_mouth`; ``heading_rad`` odometry yaw."""
+        heading = heading_index(heading_rad)
+        return super().into_dead_mouth(xy, heading, tolerance_m, path_rooms, max_turns, own_mouths)
+
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
+        """See :meth:`RoomMapping.skip_mouth`; ``heading_rad`` odometry yaw."""
+        super().skip_mouth(xy, heading_index(heading_rad), tolerance_m)
 
     def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room: the graph's room passage gets the point (tracks
@@ -542,6 +578,27 @@ class Mapper(RoomMapping):
         top = self._nodes[-1]
         node = self._nodes[closure.node_index]
         entered = (self._heading + 2) % 4  # the branch of the known node PICO came in by
+        between = self._nodes[closure.node_index + 1 : -1]
+        if (
+            top.room
+            and node.cells[entered] == CURRENT
+            and all(not n.room and OPEN not in n.cells for n in between)
+        ):
+            # Out of the room on top back to a node below it by the branch that led there, past
+            # the nodes between (none with a way left to explore): the room was left by the way
+            # it was entered, its entry recorded where it was not met again (a room beginning
+            # right at a corner: EMC pick 9 s721014, the wall track drove back through the
+            # corner and the crossing before it). Done with them all, as by the room's
+            # came-from mouth; back at that node, its branch 4.
+            for n in between:
+                if not n.start and n.position is not None:
+                    self._done.append(n)
+            del self._nodes[closure.node_index + 1 :]
+            node.cells[entered] = DEAD_END
+            node.frame = self._heading
+            self._returning, self._awaiting, self._choice = False, True, None
+            log.debug("mapper: room left by the way it was entered: back at %s", node.code())
+            return
         # The passage just driven closes a loop: a dead end at this end — for a room on top, the
         # mouth it left by (else that mouth stayed "being explored", and leaving the room by it
         # again closed the same loop again, for ever).

@@ -96,6 +96,10 @@ class CrossingMap(Protocol):
         """At the crossing just arrived at, the laser shows the way free ``depths[d]`` m along
         absolute direction ``d`` (quarter turns), seen from ``from_xy``."""
 
+    def open_seen(self, direction: str) -> None:
+        """At the crossing arrived at, the laser sees open space through ``direction``, an
+        opening of the crossing now: open, whatever was recorded there before."""
+
     def choose(self, strategy: str | None = None, *, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the crossing arrived at (the same until the next arrive)."""
 
@@ -126,6 +130,21 @@ class CrossingMap(Protocol):
     ) -> bool:
         """Whether ``xy`` lies at a mouth of the room PICO is in that led to dead ends only
         (PICO heading ``heading_rad``, odometry yaw: the mouth's axis)."""
+
+    def into_dead_mouth(
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+        max_turns: int = 2,
+        own_mouths: bool = False,
+    ) -> bool:
+        """Whether PICO at ``xy`` heading ``heading_rad`` drives out of the room it is in into a
+        corridor that led to dead ends, or round a loop onto the path (a room lower on it)."""
+
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
+        """PICO turns back at ``xy`` (``into_dead_mouth``): the room keeps it as a dead mouth."""
 
     def trace(self, xy: XY, sample_m: float = 0.25, join_m: float = 0.0) -> None:
         """PICO is at ``xy`` in a room (every tick there): what exploring drove across it."""

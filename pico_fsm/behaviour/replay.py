@@ -237,6 +237,9 @@ class ReplayPlan:
     def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
         """A replay maps nothing."""
 
+    def open_seen(self, direction: str) -> None:
+        """A replay follows its plan (open space ahead of it ends the run anyway)."""
+
     def choose(
         self,
         strategy: str | None = None,
@@ -589,6 +592,20 @@ class ReplayPlan:
         self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None
     ) -> bool:
         return False  # a replay knows no dead mouths: its way has none
+
+    def into_dead_mouth(
+        self,
+        xy: XY,
+        heading_rad: float,
+        tolerance_m: float | None = None,
+        path_rooms: bool = True,
+        max_turns: int = 2,
+        own_mouths: bool = False,
+    ) -> bool:
+        return False  # (as at_dead_mouth)
+
+    def skip_mouth(self, xy: XY, heading_rad: float, tolerance_m: float | None = None) -> None:
+        """A replay keeps no mouths."""
 
     def poses(self) -> list[list[float] | None]:
         return []  # the summary's final_map_poses are exploring's
