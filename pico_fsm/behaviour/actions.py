@@ -9,7 +9,11 @@ from typing import Any
 import numpy as np
 
 from pico_fsm.behaviour.compass import axis_of, axis_within, sample_drift, update_drift
-from pico_fsm.behaviour.controllers import corridor_middle_xy, nearest_in, pair_between_walls
+from pico_fsm.behaviour.controllers import (
+    mouth_xy,
+    nearest_in,
+    pair_between_walls,
+)
 from pico_fsm.behaviour.geometry import (
     HALF_PI,
     corridor_state,
@@ -391,10 +395,9 @@ def leave_room(
     ``along_m`` along its corridor (``pico_fsm.behaviour.rooms.mouth_distance``)."""
     mapper = pico.mapper
     if mapper is not None:
-        xy, yaw = _odometry(pico)
-        middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+        xy = mouth_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
         mapper.mouth_along_m = float(along_m)  # the YAML's, not the default
-        mapper.leave_room(middle or xy, heading_rad=yaw)
+        mapper.leave_room(xy, heading_rad=_odometry(pico)[1])
 
 
 @library.action("skip_mouth")
@@ -411,10 +414,9 @@ def skip_mouth(
     pico.memory.turn_choice = "back"
     mapper = pico.mapper
     if mapper is not None:
-        xy, yaw = _odometry(pico)
-        middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+        xy = mouth_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
         mapper.mouth_along_m = float(along_m)
-        mapper.skip_mouth(middle or xy, heading_rad=yaw)
+        mapper.skip_mouth(xy, heading_rad=_odometry(pico)[1])
 
 
 @library.action("count")

@@ -12,7 +12,7 @@ import numpy as np
 
 from pico_fsm.behaviour.controllers import (
     TURN_TARGET_RAD,
-    corridor_middle_xy,
+    mouth_xy,
     nearest_in,
     pair_between_walls,
     turn_target_error,
@@ -371,9 +371,8 @@ def at_dead_mouth(
     mapper, p = pico.mapper, pico.percept
     if p is None or mapper is None:
         return False
-    xy = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+    at = mouth_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
     mapper.mouth_along_m = float(along_m)
-    at = xy or (p.odometry.x, p.odometry.y)
     return bool(mapper.at_dead_mouth(at, heading_rad=p.odometry.yaw))
 
 
@@ -399,9 +398,8 @@ def into_dead_mouth(
     mapper, p = pico.mapper, pico.percept
     if p is None or mapper is None:
         return False
-    xy = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+    at = mouth_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
     mapper.mouth_along_m = float(along_m)
-    at = xy or (p.odometry.x, p.odometry.y)
     return bool(
         mapper.into_dead_mouth(
             at,

@@ -145,6 +145,18 @@ def corridor_middle_xy(
     return pose.x - offset * math.sin(pose.yaw), pose.y + offset * math.cos(pose.yaw)
 
 
+def mouth_xy(
+    pico: Pico, angle_tolerance_deg: float, max_distance_m: float, foot_span_deg: float
+) -> tuple[float, float]:
+    """The point a room's mouth is known by: the corridor's centre line beside PICO
+    (:func:`corridor_middle_xy`), PICO's own position without a wall pair."""
+    middle = corridor_middle_xy(pico, angle_tolerance_deg, max_distance_m, foot_span_deg)
+    if middle is not None or pico.percept is None:
+        return middle or (0.0, 0.0)
+    pose = pico.percept.odometry
+    return pose.x, pose.y
+
+
 def hold_axis(
     pico: Pico,
     guard_deg: float,
