@@ -114,6 +114,15 @@ class RoomMapping:
         """Driving back from a mouth that led to dead ends only, into the room on top."""
         return self._returning and bool(self._nodes) and self._nodes[-1].room
 
+    def _mouth_of(
+        self, node: _Node, xy: XY, tolerance_m: float | None, axis: int | None
+    ) -> int | None:
+        # The mouth of room ``node`` PICO at ``xy`` is in (``nearest_mouth``; the loop
+        # tolerance across unless ``tolerance_m``), None: none.
+        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
+        at = (float(xy[0]), float(xy[1]))
+        return nearest_mouth(node.mouths, at, tol, axis, self.mouth_along_m)
+
     def at_dead_mouth(
         self, xy: XY, tolerance_m: float | None = None, heading: int | None = None
     ) -> bool:
@@ -123,9 +132,7 @@ class RoomMapping:
         top = self._nodes[-1] if self._nodes else None
         if top is None or not top.room:
             return False
-        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
-        axis = None if heading is None else heading % 2
-        i = nearest_mouth(top.mouths, (float(xy[0]), float(xy[1])), tol, axis, self.mouth_along_m)
+        i = self._mouth_of(top, xy, tolerance_m, None if heading is None else heading % 2)
         return i is not None and top.mouths[i].state == DEAD_END
 
     def into_dead_mouth(
@@ -141,21 +148,19 @@ class RoomMapping:
         room on top into a corridor it need not explore: with ``own_mouths``, a mouth of that
         room that led to dead ends only, entered the way it was left by (not the corridor just
         driven back out of), or — with ``path_rooms``, the room on top having no mouth there —
-        a mouth of a room
-        lower on the path, the way that room was left by it or entered by it: the room on top
-        is that room again, entered by a way neither its mouths nor its track were recorded at,
-        and the corridor leads round a loop back onto the path (explored when it is popped down
-        to). Following the wall into it would drive the loop or the dead ends again. At most
-        ``max_turns`` times per room node (``skip_mouth`` counts them): a room whose way back
-        was recorded where it is not met again (every mouth dead, none the one it came in by)
-        would be circled for ever; after that the wall is followed into such mouths again."""
+        a mouth of a room lower on the path, the way that room was left by it or entered by it:
+        the room on top is that room again, entered by a way neither its mouths nor its track
+        were recorded at, and the corridor leads round a loop back onto the path (explored when
+        it is popped down to). Following the wall into it would drive the loop or the dead ends
+        again. At most ``max_turns`` times per room node (``skip_mouth`` counts them): a room
+        whose way back was recorded where it is not met again (every mouth dead, none the one it
+        came in by) would be circled for ever; after that the wall is followed into such mouths
+        again."""
         top = self._nodes[-1] if self._nodes else None
         if top is None or not top.room or top.mouth_turns >= max_turns:
             return False
-        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
-        at = (float(xy[0]), float(xy[1]))
         axis = heading % 2
-        i = nearest_mouth(top.mouths, at, tol, axis, self.mouth_along_m)
+        i = self._mouth_of(top, xy, tolerance_m, axis)
         if i is not None:
             mouth = top.mouths[i]
             return own_mouths and mouth.state == DEAD_END and mouth.heading == heading
@@ -164,13 +169,13 @@ class RoomMapping:
         for node in self._nodes[:-1]:
             if not node.room:
                 continue
-            j = nearest_mouth(node.mouths, at, tol, axis, self.mouth_along_m)
+            j = self._mouth_of(node, xy, tolerance_m, axis)
             if j is None:
                 continue
             mouth = node.mouths[j]
-            # left by it the same way, or entered by it (came from) the opposite way
-            way = mouth.heading if mouth.state != CAME_FROM else None
-            if way == heading or (mouth.state == CAME_FROM and mouth.axis == axis):
+            # entered by it (came from: on its axis, either way), or left by it the same way
+            came_in = mouth.state == CAME_FROM
+            if (came_in and mouth.axis == axis) or (not came_in and mouth.heading == heading):
                 return True
         return False
 
@@ -181,9 +186,8 @@ class RoomMapping:
         if top is None or not top.room:
             return
         top.mouth_turns += 1
-        tol = self.loop_tolerance_m if tolerance_m is None else tolerance_m
-        at = (float(xy[0]), float(xy[1]))
-        if nearest_mouth(top.mouths, at, tol, heading % 2, self.mouth_along_m) is None:
+        if self._mouth_of(top, xy, tolerance_m, heading % 2) is None:
+            at = (float(xy[0]), float(xy[1]))
             top.mouths.append(Mouth(at, DEAD_END, heading % 2, heading=heading))
             log.debug("mapper: mouth at %s leads round a loop onto the path: skipped", at)
 
