@@ -236,24 +236,30 @@ transitions:
   # Replaying, the plan can no longer be followed (pico_fsm/behaviour/fallback.py): a crossing
   # without the opening the way leaves by, a dead end or a room the way does not cross (one
   # crossed along its wall after its shortcut failed, ShortcutFailed), or longer on the way
-  # than margin_s plus seconds_per_m per metre of it. Explore from here as a first run does: a
-  # fresh Mapper, its start where PICO is, takes the plan's place, and the state begins again
-  # with it (the crossing chosen at, the dead end turned back from, the room followed round).
+  # than margin_s plus seconds_per_m per metre of it. Plan the way again over the mapped graph
+  # from where PICO is (replan_or_explore: from the node within within_m, what was found shut
+  # avoided; at most max_replans times a run), else explore from here as a first run does: a
+  # fresh Mapper, its start where PICO is, takes the plan's place. The state begins again with
+  # it (the crossing chosen at, the dead end turned back from, the room followed round).
   - name: LostAtCrossing
     source: AtCrossing
     dest: AtCrossing
     conditions: [{name: replay_lost, params: &lost {seconds_per_m: 12.0, margin_s: 60.0}}]
-    before: [explore_instead]  # the reason replay_lost found
+    before:  # the reason replay_lost found
+      - {name: replan_or_explore, params: &replan {max_replans: 2, within_m: 0.6, room_within_m: 3.0}}
   - name: LostAtDeadEnd
     source: TurnBack
     dest: TurnBack
     conditions: [{name: replay_lost, params: *lost}]
-    before: [explore_instead]  # the reason replay_lost found
+    before:
+      - {name: replan_or_explore, params: *replan}
   - name: LostInRoom
     source: DriveSafe_Room
     dest: DriveSafe_Room
     conditions: [{name: replay_lost, params: *lost}]
-    before: [forget_room_track, explore_instead]
+    before:
+      - forget_room_track
+      - {name: replan_or_explore, params: *replan}
 
   - name: GoAhead
     source: AtCrossing

@@ -4,17 +4,18 @@ maze that differs from it, and PICO still gets out, without a contact."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-from pico_fsm.behaviour.fallback import explore_instead, replay_lost
+from pico_fsm.behaviour.fallback import explore_instead, replan_or_explore, replay_lost
 from pico_fsm.behaviour.mapgraph import MapGraph
 from pico_fsm.behaviour.mapper import Mapper
 from pico_fsm.behaviour.model import Pico
-from pico_fsm.behaviour.replay import ReplayPlan
+from pico_fsm.behaviour.replay import ReplayError, ReplayPlan
 from pico_fsm.messages import Extrema, Percept, Pose
 from pico_fsm.run import Session, run_episode
 from pico_fsm.sim.maze import load_maze
@@ -122,3 +123,66 @@ def test_explore_instead_puts_an_exploring_mapper_in_the_plan_s_place() -> None:
     explore_instead(pico)
     assert isinstance(pico.mapper, Mapper) and "dead end" in pico.memory.replay_lost
     assert pico.mapper.positions() == [(0.0, 1.0)]  # its start: where PICO is
+
+
+def _square_loop() -> MapGraph:
+    # Node 1 at (0, 2) north of the start; the short way north to node 2 (0, 4), east to node 3
+    # (2, 4) and out north (5 m after node 1); the long way east to node 4 (3, 2), north and
+    # round a bend west into node 3 (7 m). Exploring drove both.
+    g = MapGraph((0.0, 0.0), start_heading=1)
+    g.arrive((0.0, 2.0), 1, [3, 1, 1, 0])  # node 1
+    g.leave(0)
+    g.arrive((3.0, 2.0), 0, [3, 0, 0, 1])  # node 4 (index 2)
+    g.leave(1)
+    g.arrive((2.0, 4.0), 2, [3, 1, 1, 0])  # node 3 (index 3), from the east
+    g.leave(2)
+    g.arrive((0.0, 4.0), 2, [3, 0, 0, 1])  # node 2 (index 4)
+    g.leave(3)
+    g.arrive((0.0, 2.0), 3, [3, 0, 1, 1])  # node 1 again
+    g.leave(1)
+    g.arrive((0.0, 4.0), 1, [3, 1, 0, 0])
+    g.leave(0)
+    g.arrive((2.0, 4.0), 0, [3, 0, 0, 1])
+    g.leave(1)
+    g.exit_at((2.0, 5.0))
+    return g
+
+
+def _pico_at(plan: Any, x: float, y: float, yaw: float, t: float = 30.0) -> Pico:
+    angles = np.linspace(-2.0, 2.0, 9)
+    percept = Percept(t, Extrema((), ()), np.full(angles.size, 5.0), angles, Pose(x, y, yaw))
+    return Pico(percept=percept, mapper=plan)
+
+
+def test_a_dead_end_on_the_way_is_planned_round_over_the_mapped_graph() -> None:
+    plan = ReplayPlan([], graph=_square_loop().to_dict())
+    assert plan.way is not None and [h.node for h in plan.way.hops] == [0, 1, 4, 3]
+    pico = _pico_at(plan, 0.0, 3.0, math.pi / 2)  # north of node 1, heading into a dead end
+    plan.dead_end((0.0, 3.0))
+    assert replay_lost(pico)
+    replan_or_explore(pico)
+    # before: a fresh exploring Mapper that knew nothing of the map took the plan's place
+    assert pico.mapper is plan and not plan.lost and plan.replans == 1
+    assert [h.node for h in plan.way.hops] == [1, 2, 3]  # back to node 1, the long way round
+    plan.dead_end((0.0, 3.0))  # TurnBack begins again with the new way: no news
+    assert not plan.lost
+    plan.arrive([3, 0, 1, 1], (0.0, 2.0), heading_rad=-math.pi / 2)  # node 1, heading south
+    assert plan.choose() == "left"  # east
+
+
+def test_a_crossing_without_the_way_s_opening_is_planned_round_and_the_budget_is_kept() -> None:
+    plan = ReplayPlan([], graph=_square_loop().to_dict())
+    plan.arrive([3, 1, 0, 0], (0.0, 2.0), heading_rad=math.pi / 2)  # node 1: north shut
+    with pytest.raises(ReplayError):
+        plan.choose()
+    plan.lose("the crossing should open ahead")  # as choose_direction does
+    pico = _pico_at(plan, 0.0, 2.0, math.pi / 2)
+    assert replay_lost(pico)
+    replan_or_explore(pico, max_replans=1)
+    assert pico.mapper is plan and [h.node for h in plan.way.hops] == [1, 2, 3]
+    plan.arrive([3, 1, 0, 0], (0.0, 2.0), heading_rad=math.pi / 2)
+    assert plan.choose() == "right"
+    plan.dead_end((3.0, 3.0))  # lost again: the budget of one replan is spent
+    assert replay_lost(pico)
+    replan_or_explore(pico, max_replans=1)
+    assert isinstance(pico.mapper, Mapper)

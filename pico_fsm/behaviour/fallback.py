@@ -32,8 +32,8 @@ def lost_reason(pico: Pico, seconds_per_m: float, margin_s: float) -> str:
     if plan.lost:
         return plan.lost
     length = plan.way_length_m
-    if length is not None and pico.t > margin_s + seconds_per_m * length:
-        return f"{pico.t:.1f} s on a way of {length:.1f} m"
+    if length is not None and pico.t - plan.since_t > margin_s + seconds_per_m * length:
+        return f"{pico.t - plan.since_t:.1f} s on a way of {length:.1f} m"
     return ""
 
 
@@ -62,3 +62,27 @@ def explore_instead(pico: Pico) -> None:
     pico.mapper = mapper
     pico.memory.replay_lost = why
     log.info("t=%.3f replay lost (%s): exploring from here", pico.t, why)
+
+
+@library.action("replan_or_explore")
+def replan_or_explore(
+    pico: Pico, max_replans: int = 2, within_m: float = 0.6, room_within_m: float = 3.0
+) -> None:
+    """The replay is lost (what ``replay_lost`` found this tick): plan the way again over the
+    mapped graph from where PICO is (``ReplayPlan.replan``: at a crossing from its node, at a
+    dead end from the node its passage left, both within ``within_m``; in a room from its node
+    nearest PICO, within ``room_within_m``; what was found shut avoided), at most
+    ``max_replans`` times a run; else (no such node, no way out from there, or overdue on the
+    way) explore from here (``explore_instead``). Before, every lost replay explored with a
+    Mapper that knew nothing of the map (EMC pick 9 s901741 s2: lost at a dead end at 77 s, it
+    timed out at 600 s)."""
+    why = found_now(pico, "replay_lost")
+    plan = pico.mapper
+    if not why or not isinstance(plan, ReplayPlan):
+        return
+    if pico.percept is not None and plan.replans < max_replans:
+        pose = pico.percept.odometry
+        if plan.replan((pose.x, pose.y), pose.yaw, within_m, room_within_m, pico.t):
+            log.info("t=%.3f replay lost (%s): planned again from here", pico.t, why)
+            return
+    explore_instead(pico)

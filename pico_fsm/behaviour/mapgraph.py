@@ -55,7 +55,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -417,15 +417,22 @@ class MapGraph:
 
     # -- the shortest way ------------------------------------------------------------------
 
-    def shortest_way(self) -> Way | None:
-        """Dijkstra from the start (driven off the way exploring first did) to the exit edge.
-        None without an exit edge or a way to it."""
+    def shortest_way(
+        self,
+        start: int = START,
+        arrives: int | None = None,
+        blocked: Collection[tuple[int, int]] = (),
+    ) -> Way | None:
+        """Dijkstra from ``start`` to the exit edge: off the start node the way exploring first
+        did; from another node (a replay planning again where it is), any way but a ``blocked``
+        (node, heading left by) pair — its first hop arrived with ``arrives`` (None: PICO is
+        there already, in a room). None without an exit edge or a way to it."""
         if self.exit is None:
             return None
         links = self._links()
-        best: dict[int, float] = {START: 0.0}
+        best: dict[int, float] = {start: 0.0}
         prev: dict[int, tuple[int, int, int]] = {}  # node -> (previous, left by, arrived with)
-        queue = [(0.0, START)]
+        queue = [(0.0, start)]
         done: set[int] = set()
         while queue:
             dist, node = heapq.heappop(queue)
@@ -435,23 +442,35 @@ class MapGraph:
             if node == self.exit.node:
                 break
             for leaves, other, enters, length, via_room in links.get(node, ()):
-                if via_room:
+                if via_room or (node, leaves) in blocked:
                     continue
-                if node == START and leaves not in (self.start_leaves, ACROSS):
+                if node == start == START and leaves not in (self.start_leaves, ACROSS):
                     continue  # a replay starts driving the way exploring did
                 if dist + length < best.get(other, math.inf):
                     best[other] = dist + length
                     prev[other] = (node, leaves, enters)
                     heapq.heappush(queue, (dist + length, other))
-        if self.exit.node not in done:
+        if self.exit.node not in done or (self.exit.node, self.exit.leaves) in blocked:
             return None
         hops, node, leaves = [], self.exit.node, self.exit.leaves
-        while node != START:
+        while node != start:
             before, left_by, enters = prev[node]
             hops.append(Hop(node, enters, leaves))
             node, leaves = before, left_by
-        hops.append(Hop(START, None, leaves))
+        hops.append(Hop(start, None if start == START else arrives, leaves))
         return Way(tuple(reversed(hops)), best[self.exit.node] + self.exit.length_m)
+
+    def nearest_node(self, xy: XY, within_m: float, room: bool | None = None) -> int | None:
+        """The placed node nearest ``xy``, at most ``within_m`` away (``room`` True: a room's
+        mouth or spawn only, False: no room node); None: none."""
+        best: tuple[float, int] | None = None
+        for i, n in enumerate(self.nodes):
+            if n.xy is None or (room is not None and (n.room is not None) != room):
+                continue
+            d = math.dist(n.xy, xy)
+            if d <= within_m and (best is None or d < best[0]):
+                best = (d, i)
+        return None if best is None else best[1]
 
     # -- the summary -----------------------------------------------------------------------
 

@@ -151,11 +151,14 @@ class ReplayPlan:
         self.start_direction = "ahead"
         self.rooms: list[RoomTarget] = []  # the rooms the way crosses, in order
         self._stops: list[tuple[int, XY]] = []  # (hop, position) the way passes, in order
+        self._by_position: list[_PositionedStep] | None = None
+        self.steps: list[ReplayStep] = []
+        self.blocked: set[tuple[int, int]] = set()  # (node, heading left by) found shut
+        self.replans = 0  # times the way was planned again from where PICO was (``replan``)
+        self.since_t = 0.0  # when the way being driven was planned, simulated s
+        self._planned_round: list[XY] = []  # dead ends the way was planned again at
         if self.graph is not None and self.way is not None:  # the tree path is not needed
-            self._by_position: list[_PositionedStep] | None = _way_steps(self.graph, self.way)
-            self.rooms = _room_targets(self.graph, self.way)
-            self._stops = _way_stops(self.graph, self.way)
-            self.steps: list[ReplayStep] = [p.step for p in self._by_position]
+            self._follow(self.graph, self.way)
         else:
             if self.graph is not None:
                 log.debug("replay: the mapped graph has no way to an exit; the tree path instead")
@@ -173,6 +176,7 @@ class ReplayPlan:
     def reset(self, start_xy: XY | None = None, start_yaw_rad: float | None = None) -> None:
         self._next = 0
         self._arrived: frozenset[str] | None = None  # openings of the crossing arrived at
+        self._shown: frozenset[str] | None = None  # ... and of the last one, after the turn
         self._arrived_at: tuple[XY, int] | None = None  # where, and heading (quarter turns)
         self._used: set[int] = set()  # positioned steps already driven
         self._current: ReplayStep | None = None
@@ -180,7 +184,81 @@ class ReplayPlan:
         self._progress = -1  # the last hop of the way driven (matched or crossed)
         self._room_target: RoomTarget | None = None
         self._lost = ""  # why the plan cannot be followed any more ("": it can)
+        self.lost_at = ""  # ... at a "crossing", a "dead end" or in a "room"
         self._straight: set[int] = set()  # hops a room on the passage to was crossed straight to
+
+    def _follow(self, graph: MapGraph, way: Way) -> None:
+        self.way = way
+        self._by_position = _way_steps(graph, way)
+        self.rooms = _room_targets(graph, way)
+        self._stops = _way_stops(graph, way)
+        self.steps = [p.step for p in self._by_position]
+
+    def replan(
+        self, xy: XY, heading_rad: float, within_m: float, room_within_m: float, t: float
+    ) -> bool:
+        """Lost (``lost_at``), plan the way again over the mapped graph from where PICO is, at
+        ``xy`` heading ``heading_rad`` (simulated time ``t``): from the crossing's node (its
+        headings the laser does not show open now are shut), the node the dead end's passage
+        left (that passage is shut), both at most ``within_m`` away (off the passage's line), or
+        in a room from its node nearest PICO, at most ``room_within_m`` away (to the way's mouth
+        at once). False (the plan stays lost): no such node, or no way out from it that avoids
+        what was found shut."""
+        if self.graph is None or not self._lost:
+            return False
+        g, heading, at = self.graph, heading_index(heading_rad), self.lost_at
+        arrives: int | None = heading
+        if at == "crossing":
+            node = g.nearest_node(xy, within_m, room=False)
+            if node is not None and self._shown is not None:
+                open_now = {absolute(heading, SLOTS.index(d)) for d in self._shown if d != "back"}
+                self.blocked.update((node, d) for d in range(4) if d not in open_now)
+                self.blocked.discard((node, (heading + 2) % 4))  # back the way it came is open
+        elif at == "dead end":
+            node = self._behind(xy, heading, within_m)
+            if node is not None:
+                self.blocked.add((node, heading))
+                arrives = (heading + 2) % 4
+        else:
+            node, arrives = g.nearest_node(xy, room_within_m, room=True), None
+        way = None if node is None else g.shortest_way(node, arrives, frozenset(self.blocked))
+        if way is None:
+            log.debug("replay: no way out from %s avoiding %s", _fmt(xy), sorted(self.blocked))
+            return False
+        arrived, arrived_at, shown = self._arrived, self._arrived_at, self._shown
+        self._follow(g, way)
+        self.reset()
+        self._arrived, self._arrived_at, self._shown = arrived, arrived_at, shown
+        self.replans += 1
+        self.since_t = t  # (reset() has cleared why it was lost)
+        if at == "dead end":
+            self._planned_round.append(xy)
+        if arrives is None:  # in the room: from here to the way's mouth (or along the room) now
+            mouth = g.nodes[way.hops[0].node].xy
+            assert mouth is not None
+            if self.rooms and self.rooms[0].first == 0:
+                self.cross_room(0)
+                assert self._room_target is not None
+                track = (xy, *self._room_target.track)
+                self._room_target = replace(self._room_target, track=track)
+            else:
+                hop = way.hops[0]
+                self._room_target = RoomTarget((xy, mouth), None, hop.leaves, order=0)
+        log.debug("replay: planned again from node %d at %s, %.1f m", node, _fmt(xy), way.length_m)
+        return True
+
+    def _behind(self, xy: XY, heading: int, within_m: float) -> int | None:
+        # The placed node nearest behind ``xy`` on the line of ``heading`` (at most
+        # ``within_m`` off it): the node the passage that ended in a dead end left.
+        assert self.graph is not None
+        best: tuple[float, int] | None = None
+        for i, n in enumerate(self.graph.nodes):
+            if n.xy is None:
+                continue
+            along, across = line_offsets(n.xy, xy, heading * (0.5 * math.pi))
+            if along < 0.0 and abs(across) <= within_m and (best is None or -along < best[0]):
+                best = (-along, i)
+        return None if best is None else best[1]
 
     @property
     def lost(self) -> str:
@@ -189,11 +267,13 @@ class ReplayPlan:
         Decision Making then explores from where PICO is (``replay_lost``)."""
         return self._lost
 
-    def lose(self, why: str) -> None:
-        """The plan cannot be followed any more (the first reason is kept)."""
+    def lose(self, why: str, at: str = "crossing") -> None:
+        """The plan cannot be followed any more (the first reason is kept), ``at`` a
+        "crossing", a "dead end" or in a "room" (``lost_at``, where ``replan`` plans from)."""
         if not self._lost:
             log.debug("replay: lost, %s", why)
             self._lost = why
+            self.lost_at = at
 
     @property
     def way_length_m(self) -> float | None:
@@ -228,6 +308,7 @@ class ReplayPlan:
     ) -> None:
         arrival = check_code(code)
         self._arrived = frozenset({"back"} | {SLOTS[s] for s in (1, 2, 3) if arrival[s]})
+        self._shown = self._arrived  # (kept past ``turned``: what ``replan`` finds shut)
         self._arrived_at = None
         if position_xy is not None and heading_rad is not None:
             xy = (float(position_xy[0]), float(position_xy[1]))
@@ -338,8 +419,16 @@ class ReplayPlan:
 
     def dead_end(self, position_xy: XY | None = None, heading_rad: float | None = None) -> None:
         # The solution has no dead end: PICO is off the way (a room crossed along its wall
-        # since its shortcut failed, a turn taken wrong) or misread a crossing.
-        self.lose(f"a dead end at {_fmt(position_xy)}, off the way")
+        # since its shortcut failed, a turn taken wrong) or misread a crossing. One the way was
+        # planned again at (TurnBack begins again with the new way) is no news.
+        if position_xy is not None and find_revisit(
+            (float(position_xy[0]), float(position_xy[1])),
+            self._planned_round,
+            self.loop_tolerance_m,
+        ) is not None:
+            self._current = None
+            return
+        self.lose(f"a dead end at {_fmt(position_xy)}, off the way", at="dead end")
         self._current = None
 
     @property
@@ -359,7 +448,7 @@ class ReplayPlan:
         if found is not None:
             self.cross_room(found.node_index)
         elif not self._straight_on(xy, heading_rad):
-            self.lose(f"a room at {_fmt(xy)} the way does not cross")
+            self.lose(f"a room at {_fmt(xy)} the way does not cross", at="room")
 
     def _straight_on(self, xy: XY, heading_rad: float | None) -> bool:
         # A room on a straight passage of the way (one exploring only saw, down an opening's
