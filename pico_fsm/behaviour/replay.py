@@ -157,6 +157,7 @@ class ReplayPlan:
         self.replans = 0  # times the way was planned again from where PICO was (``replan``)
         self.since_t = 0.0  # when the way being driven was planned, simulated s
         self._planned_round: list[XY] = []  # dead ends the way was planned again at
+        self._ways: list[tuple[int, ...]] = []  # the nodes of every way followed
         if self.graph is not None and self.way is not None:  # the tree path is not needed
             self._follow(self.graph, self.way)
         else:
@@ -189,6 +190,7 @@ class ReplayPlan:
 
     def _follow(self, graph: MapGraph, way: Way) -> None:
         self.way = way
+        self._ways.append(tuple(h.node for h in way.hops))
         self._by_position = _way_steps(graph, way)
         self.rooms = _room_targets(graph, way)
         self._stops = _way_stops(graph, way)
@@ -224,6 +226,13 @@ class ReplayPlan:
         way = None if node is None else g.shortest_way(node, arrives, frozenset(self.blocked))
         if way is None:
             log.debug("replay: no way out from %s avoiding %s", _fmt(xy), sorted(self.blocked))
+            return False
+        nodes = tuple(h.node for h in way.hops)
+        if any(old[len(old) - len(nodes) :] == nodes for old in self._ways):
+            # the rest of a way driven already, where the plan got lost: lost the same way again
+            # (a room off the way shuts nothing; EMC pick 1 s502258 s0: round the same loop
+            # into the same room twice more, 1.78 -> 2.90 x)
+            log.debug("replay: the way from node %d is one that got lost already", nodes[0])
             return False
         arrived, arrived_at, shown = self._arrived, self._arrived_at, self._shown
         self._follow(g, way)
