@@ -277,12 +277,16 @@ transitions:
     conditions:
       - name: turn_complete
         # with the heading reference: also within axis_tolerance_deg of the maze axis aimed
-        # for (or within axis_exact_deg alone)
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+        # for (or within axis_exact_deg alone); without it, at the latest unreferenced_overshoot_deg
+        # past the target by odometry (the minima never agreeing, it ran on 30° and PICO left on
+        # a slant with no axis to hold: EMC pick 10 s149414 s0, replay 1.34 x; 1.04 with 0)
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0,
+                 unreferenced_overshoot_deg: 0.0}
 
   - name: TurnedBack
     source: TurnBack
     dest: DriveSafe_ExitCrossing
     conditions:
       - name: turn_complete
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0,
+                 unreferenced_overshoot_deg: 0.0}

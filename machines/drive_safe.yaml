@@ -563,7 +563,8 @@ transitions:
     dest: CrossRoom
     conditions:
       - name: turn_complete
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0,
+                 unreferenced_overshoot_deg: 0.0}
   - name: NextWall
     source: CrossRoom
     dest: Room
@@ -593,7 +594,8 @@ transitions:
     dest: Room
     conditions:
       - name: turn_complete
-        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0}
+        params: {min_fraction: 0.6, max_overshoot_deg: 30.0, axis_tolerance_deg: 5.0, axis_exact_deg: 2.0,
+                 unreferenced_overshoot_deg: 0.0}
     before: [forget_room_track]  # the way back out runs beside the way in: no lap
 
   # A wall pair again: a corridor leaves the room here. Any width: the remembered one is the

@@ -172,3 +172,19 @@ def test_exit_crossing_holds_the_axis_its_turn_ended_on_back_from_safety() -> No
     assert ctl.exit_crossing(pico, hold_exit_within_deg=45.0).angular_z < 0.0  # the nearest
     pico.memory.exit_axis_rad = None
     assert ctl.exit_crossing(pico).angular_z < 0.0
+
+
+def test_turn_complete_without_a_reference_ends_at_its_target_when_the_view_never_agrees(
+    patterns: CrossingPatterns,
+) -> None:
+    # A left turn whose view the left corner's regions never match (a box: the crossing was a
+    # wide one, misread): before, it ran on to the 30° overshoot and PICO left on a 30° slant
+    # with no axis to hold (EMC pick 10 s149414 s0: replay 1.34 x; 1.04 ended at the target).
+    walls = crossing_walls(set(), 1.5)
+    pico = Pico(percept=percept_at(walls, 0.0, 0.0, DEG(95.0), 0.01), crossings=patterns)
+    pico.memory.turn_choice, pico.memory.crossing = "left", "left_corner"
+    pico.memory.turn_start_yaw, pico.memory.corridor_width_m = 0.0, 1.0
+    assert not c.turn_complete(pico, unreferenced_overshoot_deg=30.0)
+    assert c.turn_complete(pico)  # the YAML's (and default) 0°
+    pico.memory.yaw_drift_rad = 0.0  # with a reference: the axis decides, not odometry alone
+    assert not c.turn_complete(pico, axis_exact_deg=2.0, axis_tolerance_deg=2.0)

@@ -162,7 +162,7 @@ def test_turn_complete_safety_bound_on_the_turned_angle(patterns: CrossingPatter
         0.0,
     )
     assert c.turn_complete(pico, max_overshoot_deg=30.0)
-    assert not c.turn_complete(pico, max_overshoot_deg=40.0)
+    assert not c.turn_complete(pico, max_overshoot_deg=40.0, unreferenced_overshoot_deg=40.0)
     # A right turn's angle counts clockwise; a start wobble the wrong way is not a full turn.
     pico.percept = percept_of(pose=Pose(0.0, 0.0, math.radians(2.0)))
     pico.memory.turn_choice = "right"

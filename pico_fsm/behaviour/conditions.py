@@ -160,6 +160,7 @@ def turn_complete(
     max_overshoot_deg: float = 30.0,
     axis_tolerance_deg: float = 5.0,
     axis_exact_deg: float = 2.0,
+    unreferenced_overshoot_deg: float = 0.0,
 ) -> bool:
     """The minima are in the crossing's turn-complete regions for the chosen direction.
 
@@ -171,6 +172,8 @@ def turn_complete(
     With a heading reference (``calibrate_heading``) the turn also has to reach the maze axis it
     aims for: within ``axis_tolerance_deg`` when the minima agree, within ``axis_exact_deg``
     alone (the regions are wide — a turn they end 12° short sends PICO out on a slant).
+    Without one it ends ``unreferenced_overshoot_deg`` past its target by odometry at the
+    latest.
     """
     choice = pico.memory.turn_choice
     target = abs(TURN_TARGET_RAD.get(choice or "ahead", 0.0))
@@ -182,6 +185,8 @@ def turn_complete(
     if turned < min_fraction * target:
         return False
     to_axis = turn_target_error(pico)
+    if to_axis is None and turned >= target + math.radians(unreferenced_overshoot_deg):
+        return True
     if to_axis is not None:
         if abs(to_axis) <= math.radians(axis_exact_deg):
             return True
