@@ -214,9 +214,12 @@ transitions:
 
   # Replaying: the way turns at a node exploring only saw (a crossing it drove through
   # uncounted, a corner two views met at): turn there (at most ahead_m short of it, reach_m past
-  # or aside), a centre found or not.
+  # or aside), a centre found or not. Not from Normal: Normal hands over to Enter Crossing where
+  # the corridor's wall pair ends, well before a crossing's centre, so Normal at a node means a
+  # wall pair on both sides there — the node's odometry is off by half a width or more, and the
+  # turn would go into a wall (it never fired in the scenario suite).
   - name: PlannedTurn
-    source: [DriveSafe_Normal, DriveSafe_EnterCrossing]
+    source: DriveSafe_EnterCrossing
     dest: Turning
     conditions: [{name: planned_turn, params: {reach_m: 0.25, ahead_m: 0.02}}]
     before: [mark_crossing, take_planned_turn]  # the turn planned_turn found

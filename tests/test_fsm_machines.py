@@ -372,3 +372,11 @@ def test_a_replay_turns_by_its_plan_where_enter_crossing_would_take_a_corner_for
     assert [c.name for c in turn.conditions] == ["crossing_unresolved", "planned_turn_at_any_node"]
     unresolved = [c for c in room.conditions if c.name == "crossing_unresolved"]
     assert turn.conditions[0].params == unresolved[0].params
+
+
+def test_a_replay_turns_at_a_node_it_only_saw_from_enter_crossing_never_from_normal() -> None:
+    # Normal at a node means a wall pair on both sides there (it hands over to Enter Crossing
+    # where the pair ends): a turn by the plan from Normal would go into a wall.
+    spec = Behaviour.load().spec
+    (turn,) = [t for t in spec.transitions if t.name == "PlannedTurn"]
+    assert turn.source == ("DriveSafe", "EnterCrossing")
