@@ -184,7 +184,7 @@ states:
     on_enter: [enter_room]
     during:  # the wall followed so far: all round it with no mouth is a pillar or an island
       - name: track_room
-        params: {sample_m: 0.25, lap_tolerance_m: 0.3, min_lap_m: 3.0}
+        params: {sample_m: 0.25, lap_tolerance_m: 0.3, min_lap_m: 3.0, min_lap_turn_deg: 270.0}
       - trace_room  # and for the map: the room passage a replay drives again
 
   - name: RoomTurn

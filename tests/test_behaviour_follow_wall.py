@@ -13,6 +13,7 @@ from pico_fsm.behaviour.actions import (
     forget_room_track,
     mark_entry,
     track_room,
+    track_turn,
 )
 from pico_fsm.behaviour.conditions import (
     circling,
@@ -100,6 +101,19 @@ def test_a_lap_round_a_free_standing_wall_is_circling_and_a_straight_run_is_not(
     assert circling(pico)
     forget_room_track(pico)
     assert not circling(pico)
+
+
+def test_out_along_a_wall_and_back_beside_it_is_not_a_lap() -> None:
+    # Safety left PICO facing the wrong way along a wall: it follows it 1.5 m, turns round and
+    # comes back beside its own track — back near where it was, but turned half a lap, not one
+    pico = wall_view(right_m=0.4)
+    out = [(0.0, 0.25 * k) for k in range(7)]
+    turn = [(0.125 - 0.125 * math.cos(a), 1.5 + 0.2 * math.sin(a)) for a in (0.8, 1.6, 2.4)]
+    back = [(0.25, 1.5 - 0.25 * k) for k in range(1, 7)]  # to beside the start
+    for x, y in out + turn + back:
+        track_room(at(pico, x, y))
+        assert not circling(pico), (x, y)
+    assert track_turn(pico.memory.room_track) == pytest.approx(-math.pi, abs=0.6)
 
 
 def test_the_crossing_depth_seen_at_the_corridor_end_scales_the_patterns() -> None:

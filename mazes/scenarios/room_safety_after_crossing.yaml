@@ -24,7 +24,7 @@ maze:
                             |   |
                             o   o
 widths_m: [0.8, 1.0, 1.2]
-seeds: [0, 1]
+seeds: [0, 1, 2, 3, 4]
 expect:
   states: [DriveSafe_CrossRoom, DriveSafe_Safety, DriveSafe_Room]
   exit_cell: [6, 6]

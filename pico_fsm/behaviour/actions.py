@@ -450,14 +450,28 @@ def restart_progress(pico: Pico) -> None:
         pico.memory.last_progress_yaw = pose.yaw
 
 
+def track_turn(track: list[tuple[float, float]]) -> float:
+    """How far the polyline ``track`` turns in all, radians, signed (left positive): ±2π for
+    one lap round something, about ±π for out along a wall and back beside the same line."""
+    xy = np.asarray(track, dtype=float)
+    heading = np.arctan2(np.diff(xy[:, 1]), np.diff(xy[:, 0]))
+    return float(np.sum(np.angle(np.exp(1j * np.diff(heading)))))
+
+
 @library.action("track_room")
 def track_room(
-    pico: Pico, sample_m: float = 0.25, lap_tolerance_m: float = 0.3, min_lap_m: float = 3.0
+    pico: Pico,
+    sample_m: float = 0.25,
+    lap_tolerance_m: float = 0.3,
+    min_lap_m: float = 3.0,
+    min_lap_turn_deg: float = 270.0,
 ) -> None:
     """Every tick in Room: keep the track of the wall followed (a point every ``sample_m``);
     when PICO comes back within ``lap_tolerance_m`` of a point at least ``min_lap_m`` of track
-    behind, it has gone all round without a mouth: a free-standing wall (a pillar, an island
-    of a loop) — ``circling`` holds, and Room crosses to another wall."""
+    behind, having turned at least ``min_lap_turn_deg`` one way since (a lap, not a U-turn back
+    along the same wall, as after Safety left it facing the wrong way along a wall), it has gone
+    all round without a mouth: a free-standing wall (a pillar, an island of a loop) —
+    ``circling`` holds, and Room crosses to another wall."""
     if pico.percept is None:
         return
     mem = pico.memory
@@ -471,7 +485,11 @@ def track_room(
     track.append(xy)
     behind = int(min_lap_m / sample_m)
     if len(track) > behind:
-        mem.circling = any(math.dist(p, xy) <= lap_tolerance_m for p in track[:-behind])
+        min_turn = math.radians(min_lap_turn_deg)
+        mem.circling = any(
+            math.dist(p, xy) <= lap_tolerance_m and abs(track_turn(track[i:])) >= min_turn
+            for i, p in enumerate(track[:-behind])
+        )
 
 
 @library.action("forget_room_track")
