@@ -200,12 +200,16 @@ transitions:
       - name: sees_open_space
         params: {view_deg: 45.0, beyond_m: 6.5, fraction: 0.8}
 
+  # ... but not in a room with none of its mouths being explored: a pocket of the room (too
+  # wide for a wall pair) that the wall followed leads round and out of. Turned back, the wall
+  # followed the other way led into the same pocket again (EMC pick 10 s825332, 450 s).
   - name: DeadEnd
     source: DriveSafe
     dest: TurnBack
     conditions:
       - name: dead_end
         params: {pattern: dead_end}
+    unless: [in_room_pocket]
 
   - name: CrossingCentre
     source: DriveSafe_EnterCrossing

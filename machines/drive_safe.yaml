@@ -363,7 +363,8 @@ transitions:
     dest: Room
     conditions:
       - {name: wall_ahead, params: {distance_m: 0.35, half_deg: 20.0}}
-    before: [mark_entry, forget_room_track]
+    # in a room's mouth being explored: its corridor is a dead end, which the wall leads round
+    before: [mark_entry, forget_room_track, mouth_blocked]
 
   - name: CrossingAhead
     source: Normal

@@ -287,3 +287,54 @@ def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -
     below = m._nodes[-1]
     assert below.cells[3] == DEAD_END  # its south branch (to the room): dead ends only
     assert m.choose() == "right"  # back east, the way it first came
+
+
+def test_a_dead_end_in_the_room_itself_is_a_pocket_of_it_not_a_branch() -> None:
+    # EMC pick 10 s825332: following the start room's wall into a 1.5 m wide pocket (no wall
+    # pair: no mouth), the dead-end pattern matched there. Turned back, the wall followed the
+    # other way led into the same pocket again, for 450 s. Decision Making's DeadEnd is not
+    # taken where no mouth is being explored (in_room_pocket): the wall leads round the pocket.
+    m = corridor_into_a_room()
+    assert m.in_room_pocket  # in the room, following its wall
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    assert not m.in_room_pocket  # in a mouth's corridor: a dead end there is the mouth's
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    assert not m.in_room_pocket  # driving back from it
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    assert m.in_room_pocket  # back in the room: on along the wall
+    assert not Mapper("right_first").in_room_pocket  # in no room
+
+
+def test_a_mouth_whose_corridor_is_blocked_ahead_led_to_a_dead_end() -> None:
+    # EMC pick 11 s135119: a 1 m wide nook 1.4 m deep off the start room. Into it as a mouth,
+    # the wall ahead came nearer than a dead end's centre (BlockedAhead: Room follows the wall
+    # round its end and back out). Back in the room by the mouth just left, the Mapper took it
+    # for no corridor and deleted it; out of the nook the wall pair made it a new mouth, and
+    # round the room into it again, for ever. Blocked, the mouth is a dead end that ended there:
+    # coming back out of it is the corridor just driven back out of (on along the wall).
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    assert m.mouth_blocked((4.0, 3.5))
+    room = m._nodes[-1]
+    assert room.mouths[-1].state == DEAD_END and room.mouths[-1].end == (4.0, 3.5)
+    assert not m.returning  # PICO follows the wall from here: no turning back to the room
+    m.enter_room((4.0, 3.0), heading_rad=UP)  # Room again, in the nook
+    assert [mo.state for mo in room.mouths] == [CAME_FROM, DEAD_END]
+    assert m.at_dead_mouth((4.0, 3.3), heading_rad=DOWN)  # out of it: on along the wall
+    assert not m.mouth_blocked((4.0, 3.5))  # no mouth being explored now
+
+
+def test_blocked_ahead_marks_a_room_mouth_and_dead_end_skips_a_room_pocket() -> None:
+    # The YAML uses both: BlockedAhead tells the Mapper (mouth_blocked), DeadEnd is not taken
+    # in a room's pocket (in_room_pocket).
+    import yaml
+
+    from pico_fsm.paths import MACHINES_DIR
+
+    ds = yaml.safe_load((MACHINES_DIR / "drive_safe.yaml").read_text())
+    dm = yaml.safe_load((MACHINES_DIR / "decision_making.yaml").read_text())
+    blocked = next(t for t in ds["transitions"] if t["name"] == "BlockedAhead")
+    assert "mouth_blocked" in blocked["before"]
+    dead_end = next(t for t in dm["transitions"] if t["name"] == "DeadEnd")
+    assert "in_room_pocket" in dead_end["unless"]

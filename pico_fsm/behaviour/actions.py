@@ -474,6 +474,16 @@ def track_room(
         mem.circling = any(math.dist(p, xy) <= lap_tolerance_m for p in track[:-behind])
 
 
+@library.action("mouth_blocked")
+def mouth_blocked(pico: Pico) -> None:
+    """A wall across the corridor ahead (BlockedAhead): if it is a room's mouth being explored,
+    the Mapper marks it a dead end ending here (``Mapper.mouth_blocked``)."""
+    mapper = pico.mapper
+    if mapper is not None:
+        xy, _ = _odometry(pico)
+        mapper.mouth_blocked(xy)
+
+
 @library.action("forget_room_track")
 def forget_room_track(pico: Pico) -> None:
     """Start Room's track afresh (a new room, or a new wall after crossing to it)."""

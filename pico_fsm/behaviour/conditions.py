@@ -357,6 +357,13 @@ def returning_to_room(pico: Pico) -> bool:
     return pico.mapper is not None and pico.mapper.returning_to_room
 
 
+@library.condition("in_room_pocket")
+def in_room_pocket(pico: Pico) -> bool:
+    """Following a room's wall with no mouth of it being explored (``Mapper.in_room_pocket``):
+    a dead end here is a pocket of the room, which the wall leads round."""
+    return pico.mapper is not None and pico.mapper.in_room_pocket
+
+
 @library.condition("at_dead_mouth")
 def at_dead_mouth(
     pico: Pico,

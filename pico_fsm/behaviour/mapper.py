@@ -389,6 +389,13 @@ class Mapper(RoomMapping):
         super().leave_room(mouth_xy, heading)
         self.graph.leave_room(mouth_xy, heading, self.loop_tolerance_m)
 
+    def mouth_blocked(self, xy: XY) -> bool:
+        """See :meth:`RoomMapping.mouth_blocked`: the graph's passage turned back too."""
+        blocked = super().mouth_blocked(xy)
+        if blocked:
+            self.graph.dead_end()
+        return blocked
+
     def at_dead_mouth(
         self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None
     ) -> bool:

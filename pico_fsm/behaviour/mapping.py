@@ -74,6 +74,10 @@ class CrossingMap(Protocol):
         """Driving back from a room's mouth that led to dead ends only, into the room."""
 
     @property
+    def in_room_pocket(self) -> bool:
+        """In a room with none of its mouths being explored: a dead end is a pocket of it."""
+
+    @property
     def loops(self) -> list[LoopClosure]:
         """The loops closed so far (a replay closes none)."""
 
@@ -95,6 +99,10 @@ class CrossingMap(Protocol):
     def see(self, depths: Mapping[int, float], from_xy: XY, **params: float) -> None:
         """At the crossing just arrived at, the laser shows the way free ``depths[d]`` m along
         absolute direction ``d`` (quarter turns), seen from ``from_xy``."""
+
+    def mouth_blocked(self, xy: XY) -> bool:
+        """A wall across the corridor of the room's mouth being explored, at ``xy``: a dead
+        end. Returns whether there was such a mouth."""
 
     def open_seen(self, direction: str) -> None:
         """At the crossing arrived at, the laser sees open space through ``direction``, an

@@ -213,6 +213,10 @@ class ReplayPlan:
         return False
 
     @property
+    def in_room_pocket(self) -> bool:
+        return False  # a replay's dead end is its way lost (LostAtDeadEnd), wherever it is
+
+    @property
     def done(self) -> bool:
         return self._next >= len(self.steps)
 
@@ -239,6 +243,10 @@ class ReplayPlan:
 
     def open_seen(self, direction: str) -> None:
         """A replay follows its plan (open space ahead of it ends the run anyway)."""
+
+    def mouth_blocked(self, xy: XY) -> bool:
+        """A replay explores no mouths."""
+        return False
 
     def choose(
         self,

@@ -114,6 +114,18 @@ class RoomMapping:
         """Driving back from a mouth that led to dead ends only, into the room on top."""
         return self._returning and bool(self._nodes) and self._nodes[-1].room
 
+    @property
+    def in_room_pocket(self) -> bool:
+        """In the room on top, none of its mouths being explored and not driving back from one:
+        a dead end met now is a pocket of the room itself (a corridor no wall pair was seen in,
+        wider than twice ``max_distance_m``), not a branch. Following the wall leads round it and
+        out again; turning back there reversed the wall followed, whose other end led into the
+        pocket again (EMC pick 10 s825332: turned back in the same pocket for 450 s)."""
+        top = self._nodes[-1] if self._nodes else None
+        return (
+            top is not None and top.room and top.current_mouth is None and not self._returning
+        )
+
     def _mouth_of(
         self, node: _Node, xy: XY, tolerance_m: float | None, axis: int | None
     ) -> int | None:
@@ -247,6 +259,24 @@ class RoomMapping:
         top.current_mouth = i
         top.position = top.mouths[i].xy  # returning: the node to come back to is this mouth
         log.debug("mapper: room left by mouth %d at %s", i, xy)
+
+    def mouth_blocked(self, xy: XY) -> bool:
+        """A wall across the corridor of the mouth being explored, at ``xy`` (Drive Safe's
+        BlockedAhead: it follows the wall from here, round the corridor's end and back out): the
+        mouth led to a dead end, its corridor ending at ``xy``. Before, back in the room by the
+        mouth just left the Mapper took it for no corridor at all, and out of it again for a new
+        one: a short dead end off a room was entered, rounded and left again for ever (EMC pick
+        11 s135119). Returns whether the room on top had a mouth being explored."""
+        top = self._nodes[-1] if self._nodes else None
+        if top is None or not top.room or self._returning or top.current_mouth is None:
+            return False
+        mouth = top.mouths[top.current_mouth]
+        if mouth.state != CURRENT:
+            return False
+        mouth.state, mouth.end = DEAD_END, (float(xy[0]), float(xy[1]))
+        top.current_mouth = None
+        log.debug("mapper: the corridor of mouth %s is blocked at %s: a dead end", mouth.xy, xy)
+        return True
 
     def room_branch_dead(self, node: _Node, end_xy: XY | None = None) -> None:
         """The mouth being explored led to dead ends only (called for a room on top); its
