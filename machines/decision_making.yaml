@@ -200,16 +200,20 @@ transitions:
       - name: sees_open_space
         params: {view_deg: 45.0, beyond_m: 6.5, fraction: 0.8}
 
-  # ... but not in a room with none of its mouths being explored: a pocket of the room (too
-  # wide for a wall pair) that the wall followed leads round and out of. Turned back, the wall
-  # followed the other way led into the same pocket again (EMC pick 10 s825332, 450 s).
+  # ... but not in a room with none of its mouths being explored, once PICO has turned back at
+  # max_turn_backs dead ends in it: a pocket of the room (too wide for a wall pair) that the
+  # wall followed leads round and out of. Turned back each time, the wall followed the other
+  # way led into the same pocket again (EMC pick 10 s825332, 450 s). Never turned back there,
+  # pick 11 s542743 timed out (6.7 x before); with 1 it exits at 593 s (7.9 x); with 2 it is
+  # as before (6.7 x) but pick 10 s825332 s0 times out again.
   - name: DeadEnd
     source: DriveSafe
     dest: TurnBack
     conditions:
       - name: dead_end
         params: {pattern: dead_end}
-    unless: [in_room_pocket]
+    unless:
+      - {name: in_room_pocket, params: {max_turn_backs: 1}}
 
   - name: CrossingCentre
     source: DriveSafe_EnterCrossing

@@ -289,20 +289,27 @@ def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -
     assert m.choose() == "right"  # back east, the way it first came
 
 
-def test_a_dead_end_in_the_room_itself_is_a_pocket_of_it_not_a_branch() -> None:
+def test_a_dead_end_in_the_room_itself_is_a_pocket_of_it_after_one_turn_back() -> None:
     # EMC pick 10 s825332: following the start room's wall into a 1.5 m wide pocket (no wall
     # pair: no mouth), the dead-end pattern matched there. Turned back, the wall followed the
     # other way led into the same pocket again, for 450 s. Decision Making's DeadEnd is not
-    # taken where no mouth is being explored (in_room_pocket): the wall leads round the pocket.
+    # taken where no mouth is being explored once PICO turned back in that room max_turn_backs
+    # times (in_room_pocket): the wall leads round the pocket.
     m = corridor_into_a_room()
-    assert m.in_room_pocket  # in the room, following its wall
+    assert not m.in_room_pocket(1)  # no turn back in this room yet: the first one is taken
+    assert m.in_room_pocket(0)
+    m.dead_end((2.5, 4.0), heading_rad=UP)  # a dead end in the room itself (Decision Making)
+    m.enter_room((2.5, 3.5), heading_rad=DOWN)  # back along the wall (BackInRoom)
+    assert m._nodes[-1].pocket_turns == 1
+    assert m.in_room_pocket(1) and not m.in_room_pocket(2)
     m.leave_room((4.0, 3.0), heading_rad=UP)
-    assert not m.in_room_pocket  # in a mouth's corridor: a dead end there is the mouth's
+    assert not m.in_room_pocket(0)  # in a mouth's corridor: a dead end there is the mouth's
     m.dead_end((4.0, 4.0), heading_rad=UP)
-    assert not m.in_room_pocket  # driving back from it
+    assert not m.in_room_pocket(0)  # driving back from it
     m.enter_room((4.0, 3.0), heading_rad=DOWN)
-    assert m.in_room_pocket  # back in the room: on along the wall
-    assert not Mapper("right_first").in_room_pocket  # in no room
+    assert m.in_room_pocket(1)  # back in the room: on along the wall
+    assert m._nodes[-1].pocket_turns == 1  # the mouth's dead end is not the room's
+    assert not Mapper("right_first").in_room_pocket(0)  # in no room
 
 
 def test_a_mouth_whose_corridor_is_blocked_ahead_led_to_a_dead_end() -> None:
@@ -337,4 +344,4 @@ def test_blocked_ahead_marks_a_room_mouth_and_dead_end_skips_a_room_pocket() -> 
     blocked = next(t for t in ds["transitions"] if t["name"] == "BlockedAhead")
     assert "mouth_blocked" in blocked["before"]
     dead_end = next(t for t in dm["transitions"] if t["name"] == "DeadEnd")
-    assert "in_room_pocket" in dead_end["unless"]
+    assert [u["name"] for u in dead_end["unless"]] == ["in_room_pocket"]

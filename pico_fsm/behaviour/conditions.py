@@ -358,10 +358,11 @@ def returning_to_room(pico: Pico) -> bool:
 
 
 @library.condition("in_room_pocket")
-def in_room_pocket(pico: Pico) -> bool:
-    """Following a room's wall with no mouth of it being explored (``Mapper.in_room_pocket``):
-    a dead end here is a pocket of the room, which the wall leads round."""
-    return pico.mapper is not None and pico.mapper.in_room_pocket
+def in_room_pocket(pico: Pico, max_turn_backs: int = 1) -> bool:
+    """Following a room's wall with no mouth of it being explored, after ``max_turn_backs``
+    turns back at dead ends in that room (``Mapper.in_room_pocket``): a dead end here is a
+    pocket of the room, which the wall leads round."""
+    return pico.mapper is not None and pico.mapper.in_room_pocket(int(max_turn_backs))
 
 
 @library.condition("at_dead_mouth")

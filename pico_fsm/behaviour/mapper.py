@@ -90,6 +90,7 @@ class _Node:
     track: list[XY] = field(default_factory=list)  # a room's: where PICO drove in it (odometry)
     current_mouth: int | None = None  # the one being explored
     mouth_turns: int = 0  # a room's: times PICO turned back in a known mouth (skip_mouth)
+    pocket_turns: int = 0  # a room's: times PICO turned back at a dead end in the room itself
 
     def behind(self) -> int:
         return (self.frame + 2) % 4
@@ -352,6 +353,8 @@ class Mapper(RoomMapping):
             return
         self._heading = (self._heading + 2) % 4
         if self._nodes and self._nodes[-1].room:
+            if self._nodes[-1].current_mouth is None:  # in the room itself (in_room_pocket)
+                self._nodes[-1].pocket_turns += 1
             self.room_branch_dead(self._nodes[-1], position_xy)
         elif self._nodes:
             node = self._nodes[-1]

@@ -73,9 +73,9 @@ class CrossingMap(Protocol):
     def returning_to_room(self) -> bool:
         """Driving back from a room's mouth that led to dead ends only, into the room."""
 
-    @property
-    def in_room_pocket(self) -> bool:
-        """In a room with none of its mouths being explored: a dead end is a pocket of it."""
+    def in_room_pocket(self, max_turn_backs: int = 1) -> bool:
+        """In a room with none of its mouths being explored, turned back at dead ends in it
+        ``max_turn_backs`` times already: a dead end is a pocket of it."""
 
     @property
     def loops(self) -> list[LoopClosure]:

@@ -212,8 +212,7 @@ class ReplayPlan:
     def returning_to_room(self) -> bool:
         return False
 
-    @property
-    def in_room_pocket(self) -> bool:
+    def in_room_pocket(self, max_turn_backs: int = 1) -> bool:
         return False  # a replay's dead end is its way lost (LostAtDeadEnd), wherever it is
 
     @property

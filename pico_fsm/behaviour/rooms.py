@@ -114,16 +114,21 @@ class RoomMapping:
         """Driving back from a mouth that led to dead ends only, into the room on top."""
         return self._returning and bool(self._nodes) and self._nodes[-1].room
 
-    @property
-    def in_room_pocket(self) -> bool:
-        """In the room on top, none of its mouths being explored and not driving back from one:
-        a dead end met now is a pocket of the room itself (a corridor no wall pair was seen in,
-        wider than twice ``max_distance_m``), not a branch. Following the wall leads round it and
-        out again; turning back there reversed the wall followed, whose other end led into the
-        pocket again (EMC pick 10 s825332: turned back in the same pocket for 450 s)."""
+    def in_room_pocket(self, max_turn_backs: int = 1) -> bool:
+        """In the room on top, none of its mouths being explored and not driving back from one,
+        having turned back at dead ends in it ``max_turn_backs`` times already: a dead end met
+        now is a pocket of the room itself (a corridor no wall pair was seen in, wider than
+        twice ``max_distance_m``), not a branch. Following the wall leads round it and out
+        again; turning back there reverses the wall followed, whose other end may lead into the
+        pocket again (EMC pick 10 s825332: turned back in the same pocket for 450 s). The first
+        turn back is kept: it often is the shorter way on (pick 11 s542743)."""
         top = self._nodes[-1] if self._nodes else None
         return (
-            top is not None and top.room and top.current_mouth is None and not self._returning
+            top is not None
+            and top.room
+            and top.current_mouth is None
+            and not self._returning
+            and top.pocket_turns >= max_turn_backs
         )
 
     def _mouth_of(
