@@ -287,3 +287,61 @@ def test_a_room_left_back_down_the_path_past_nodes_with_nothing_left_is_done() -
     below = m._nodes[-1]
     assert below.cells[3] == DEAD_END  # its south branch (to the room): dead ends only
     assert m.choose() == "right"  # back east, the way it first came
+
+
+def test_a_dead_end_in_the_room_itself_is_a_pocket_of_it_after_one_turn_back() -> None:
+    # EMC pick 10 s825332: following the start room's wall into a 1.5 m wide pocket (no wall
+    # pair: no mouth), the dead-end pattern matched there. Turned back, the wall followed the
+    # other way led into the same pocket again, for 450 s. Decision Making's DeadEnd is not
+    # taken where no mouth is being explored once PICO turned back in that room max_turn_backs
+    # times (in_room_pocket): the wall leads round the pocket.
+    m = corridor_into_a_room()
+    assert not m.in_room_pocket(1)  # no turn back in this room yet: the first one is taken
+    assert m.in_room_pocket(0)
+    m.dead_end((2.5, 4.0), heading_rad=UP)  # a dead end in the room itself (Decision Making)
+    m.enter_room((2.5, 3.5), heading_rad=DOWN)  # back along the wall (BackInRoom)
+    assert m._nodes[-1].pocket_turns == 1
+    assert m.in_room_pocket(1) and not m.in_room_pocket(2)
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    assert not m.in_room_pocket(0)  # in a mouth's corridor: a dead end there is the mouth's
+    m.dead_end((4.0, 4.0), heading_rad=UP)
+    assert not m.in_room_pocket(0)  # driving back from it
+    m.enter_room((4.0, 3.0), heading_rad=DOWN)
+    assert m.in_room_pocket(1)  # back in the room: on along the wall
+    assert m._nodes[-1].pocket_turns == 1  # the mouth's dead end is not the room's
+    assert not Mapper("right_first").in_room_pocket(0)  # in no room
+
+
+def test_a_mouth_whose_corridor_is_blocked_ahead_led_to_a_dead_end() -> None:
+    # EMC pick 11 s135119: a 1 m wide nook 1.4 m deep off the start room. Into it as a mouth,
+    # the wall ahead came nearer than a dead end's centre (BlockedAhead: Room follows the wall
+    # round its end and back out). Back in the room by the mouth just left, the Mapper took it
+    # for no corridor and deleted it; out of the nook the wall pair made it a new mouth, and
+    # round the room into it again, for ever. Blocked, the mouth is a dead end that ended there:
+    # coming back out of it is the corridor just driven back out of (on along the wall).
+    m = corridor_into_a_room()
+    m.mouth_along_m = 1.2
+    m.leave_room((4.0, 3.0), heading_rad=UP)
+    assert m.mouth_blocked((4.0, 3.5))
+    room = m._nodes[-1]
+    assert room.mouths[-1].state == DEAD_END and room.mouths[-1].end == (4.0, 3.5)
+    assert not m.returning  # PICO follows the wall from here: no turning back to the room
+    m.enter_room((4.0, 3.0), heading_rad=UP)  # Room again, in the nook
+    assert [mo.state for mo in room.mouths] == [CAME_FROM, DEAD_END]
+    assert m.at_dead_mouth((4.0, 3.3), heading_rad=DOWN)  # out of it: on along the wall
+    assert not m.mouth_blocked((4.0, 3.5))  # no mouth being explored now
+
+
+def test_blocked_ahead_marks_a_room_mouth_and_dead_end_skips_a_room_pocket() -> None:
+    # The YAML uses both: BlockedAhead tells the Mapper (mouth_blocked), DeadEnd is not taken
+    # in a room's pocket (in_room_pocket).
+    import yaml
+
+    from pico_fsm.paths import MACHINES_DIR
+
+    ds = yaml.safe_load((MACHINES_DIR / "drive_safe.yaml").read_text())
+    dm = yaml.safe_load((MACHINES_DIR / "decision_making.yaml").read_text())
+    blocked = next(t for t in ds["transitions"] if t["name"] == "BlockedAhead")
+    assert "mouth_blocked" in blocked["before"]
+    dead_end = next(t for t in dm["transitions"] if t["name"] == "DeadEnd")
+    assert [u["name"] for u in dead_end["unless"]] == ["in_room_pocket"]

@@ -90,6 +90,7 @@ class _Node:
     track: list[XY] = field(default_factory=list)  # a room's: where PICO drove in it (odometry)
     current_mouth: int | None = None  # the one being explored
     mouth_turns: int = 0  # a room's: times PICO turned back in a known mouth (skip_mouth)
+    pocket_turns: int = 0  # a room's: times PICO turned back at a dead end in the room itself
 
     def behind(self) -> int:
         return (self.frame + 2) % 4
@@ -352,6 +353,8 @@ class Mapper(RoomMapping):
             return
         self._heading = (self._heading + 2) % 4
         if self._nodes and self._nodes[-1].room:
+            if self._nodes[-1].current_mouth is None:  # in the room itself (in_room_pocket)
+                self._nodes[-1].pocket_turns += 1
             self.room_branch_dead(self._nodes[-1], position_xy)
         elif self._nodes:
             node = self._nodes[-1]
@@ -388,6 +391,13 @@ class Mapper(RoomMapping):
         heading = self._heading if heading_rad is None else heading_index(heading_rad)
         super().leave_room(mouth_xy, heading)
         self.graph.leave_room(mouth_xy, heading, self.loop_tolerance_m)
+
+    def mouth_blocked(self, xy: XY) -> bool:
+        """See :meth:`RoomMapping.mouth_blocked`: the graph's passage turned back too."""
+        blocked = super().mouth_blocked(xy)
+        if blocked:
+            self.graph.dead_end()
+        return blocked
 
     def at_dead_mouth(
         self, xy: XY, tolerance_m: float | None = None, heading_rad: float | None = None

@@ -301,6 +301,9 @@ class ReplayPlan:
     def returning_to_room(self) -> bool:
         return False
 
+    def in_room_pocket(self, max_turn_backs: int = 1) -> bool:
+        return False  # a replay's dead end is its way lost (LostAtDeadEnd), wherever it is
+
     @property
     def done(self) -> bool:
         return self._next >= len(self.steps)
@@ -329,6 +332,10 @@ class ReplayPlan:
 
     def open_seen(self, direction: str) -> None:
         """A replay follows its plan (open space ahead of it ends the run anyway)."""
+
+    def mouth_blocked(self, xy: XY) -> bool:
+        """A replay explores no mouths."""
+        return False
 
     def choose(
         self,
