@@ -128,3 +128,36 @@ def test_the_noise_kernel_equals_the_numpy_reference_draw_for_draw() -> None:
         assert fast.bit_generator.state == reference.bit_generator.state
         dusty += noise.dust_probability == 1.0
     assert dusty > 50
+
+
+def test_the_fused_cast_and_noise_equal_the_numpy_cast_then_noise_draw_for_draw() -> None:
+    """``RayCaster.noisy_cast`` (one kernel: cast, then noise) gives the ranges of
+    ``add_noise_numpy(cast_numpy(...))`` and leaves the generator in the same state, from poses
+    all over a maze, with and without dust, range noise and the body artefact."""
+    from pico_fsm.paths import MAZES_DIR
+    from pico_fsm.sim.laser import RayCaster, beam_angles
+    from pico_fsm.sim.maze import load_maze
+
+    maze = load_maze(MAZES_DIR / "emc2013.yaml")
+    caster = RayCaster(maze.walls)
+    angles = beam_angles(LASER)
+    pick = np.random.default_rng(11)
+    dusty = 0
+    for _ in range(150):
+        x0, y0, x1, y1 = maze.bounds
+        xy = (float(pick.uniform(x0, x1)), float(pick.uniform(y0, y1)))
+        yaw = float(pick.uniform(-np.pi, np.pi))
+        noise = dataclasses.replace(
+            NoiseParams(),
+            dust_probability=float(pick.choice([0.0, 0.3, 1.0])),
+            range_sigma_m=float(pick.choice([0.0, 0.01])),
+            body_artefact=bool(pick.integers(0, 2)),
+        )
+        seed = int(pick.integers(0, 2**32))
+        fast, reference = np.random.default_rng(seed), np.random.default_rng(seed)
+        a = caster.noisy_cast(xy, yaw, angles, LASER, noise, fast)
+        b = caster.noisy_cast_numpy(xy, yaw, angles, LASER, noise, reference)
+        assert np.array_equal(a, b, equal_nan=True)
+        assert fast.bit_generator.state == reference.bit_generator.state
+        dusty += noise.dust_probability == 1.0
+    assert dusty > 20

@@ -5,7 +5,7 @@ Default: the T-crossing scenario (1.0 m, seed 0); ``--maze`` runs a whole maze i
 ``cpu_time_s`` is the process's CPU time for the same runs (session build included): on a busy
 machine it moves less than the wall time. ``--numpy-baseline`` also runs the same episode with
 the compiled kernels swapped for their numpy references (``RayCaster.cast_numpy``,
-``Pipeline.process_numpy``, ``geometry.safety_ranges_numpy``, ``laser.add_noise_numpy``) in
+``Pipeline.process_numpy``, ``geometry.safety_ranges_numpy``, ``RayCaster.noisy_cast_numpy``) in
 the same process, prints the speed-up and whether both summaries are identical (they must be:
 the kernels are bit-exact).
 ``--fsm-baseline`` likewise runs the episode with the machine ticked by transitions' own dispatch
@@ -39,18 +39,17 @@ def numpy_references() -> Iterator[None]:
     """The per-tick kernels replaced by their numpy references, for a same-process baseline."""
     from pico_fsm.behaviour import geometry
     from pico_fsm.perception.pipeline import Pipeline
-    from pico_fsm.sim import world
-    from pico_fsm.sim.laser import RayCaster, add_noise_numpy
+    from pico_fsm.sim.laser import RayCaster
 
-    saved = (RayCaster.cast, Pipeline.process, geometry.safety_ranges, world.add_noise)
+    saved = (RayCaster.cast, RayCaster.noisy_cast, Pipeline.process, geometry.safety_ranges)
     RayCaster.cast = RayCaster.cast_numpy  # type: ignore[method-assign]
+    RayCaster.noisy_cast = RayCaster.noisy_cast_numpy  # type: ignore[method-assign]
     Pipeline.process = Pipeline.process_numpy  # type: ignore[method-assign]
     geometry.safety_ranges = geometry.safety_ranges_numpy
-    world.add_noise = add_noise_numpy
     try:
         yield
     finally:
-        RayCaster.cast, Pipeline.process, geometry.safety_ranges, world.add_noise = saved  # type: ignore[method-assign]
+        RayCaster.cast, RayCaster.noisy_cast, Pipeline.process, geometry.safety_ranges = saved  # type: ignore[method-assign]
 
 
 @contextlib.contextmanager

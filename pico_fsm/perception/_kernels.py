@@ -523,3 +523,51 @@ def blocked_numpy(
     across = np.abs(-ox[None, :] * uy[:, None] + oy[None, :] * ux[:, None])
     blocked = (along > 0.0) & (along < dist[:, None] + clearance) & (across < clearance)
     return blocked.any(axis=1)
+
+
+@njit(cache=True, nogil=True)
+def perceive_kernel(
+    ranges: np.ndarray,
+    range_min: float,
+    range_max: float,
+    body_threshold_m: float,
+    ignored: np.ndarray,
+    room: np.ndarray,
+    band_near_m: float,
+    band_far_m: float,
+    h_near: float,
+    h_far: float,
+    values: np.ndarray,
+    valid: np.ndarray,
+    smoothed: np.ndarray,
+    buffer: np.ndarray,
+    row: int,
+    held: int,
+    h: int,
+    tolerance: float,
+    margin: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One tick of the three perception nodes in one call (``Pipeline.process``, the mean
+    without a prominence cut): :func:`smooth_kernel`; the smoothed scan into the averaging ring
+    buffer's ``row`` and the mean of its first ``held`` rows (:func:`mean_rows_kernel`, a copy
+    for one row, as ``ScanAverager.push_compiled``); :func:`extrema_kernel` of that mean.
+    Returns (averaged, minima, maxima)."""
+    smooth_kernel(
+        ranges,
+        range_min,
+        range_max,
+        body_threshold_m,
+        ignored,
+        room,
+        band_near_m,
+        band_far_m,
+        h_near,
+        h_far,
+        values,
+        valid,
+        smoothed,
+    )
+    buffer[row, :] = smoothed
+    averaged = buffer[0].copy() if held == 1 else mean_rows_kernel(buffer[:held])
+    minima, maxima = extrema_kernel(averaged, valid, h, tolerance, margin)
+    return averaged, minima, maxima

@@ -64,6 +64,17 @@ class ScanAverager:
 
         return mean_rows_kernel(held)
 
+    def reserve(self, n: int) -> tuple[np.ndarray, int, int]:
+        """:meth:`_hold` for a scan of ``n`` beams that the caller writes itself: the buffer,
+        the row to write it to, and how many rows are held once it is written."""
+        if self._buffer is None or self._buffer.shape[1] != n:
+            self._buffer = np.empty((self.scans, n))
+            self.reset()
+        row = self._next
+        self._next = (self._next + 1) % self.scans
+        self._count = min(self._count + 1, self.scans)
+        return self._buffer, row, self._count
+
     def _hold(self, smoothed: np.ndarray) -> np.ndarray:
         """Put ``smoothed`` in the ring buffer; the rows held now."""
         n = smoothed.shape[0]

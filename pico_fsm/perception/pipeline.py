@@ -106,7 +106,7 @@ class Pipeline:
 
         The same values, bit for bit, as :meth:`process_numpy` (the stages' numpy functions).
         """
-        from pico_fsm.perception._kernels import smooth_kernel
+        from pico_fsm.perception._kernels import perceive_kernel, smooth_kernel
 
         geo = self.geometry(scan)
         p = self.params
@@ -115,6 +115,39 @@ class Pipeline:
         values = np.empty(g.n)
         valid = np.empty(g.n, dtype=bool)
         smoothed = np.empty(g.n)
+        if self.averager.method == "mean" and p.extrema.min_prominence_m <= 0.0:
+            # the three nodes in one compiled call (the same values as the calls below)
+            buffer, row, held = self.averager.reserve(g.n)
+            averaged, minima, maxima = perceive_kernel(
+                ranges,
+                float(scan.range_min),
+                float(scan.range_max),
+                s.body_threshold_m,
+                g.ignored,
+                g.room,
+                s.band_near_m,
+                s.band_far_m,
+                float(g.h_near),
+                float(g.h_far),
+                values,
+                valid,
+                smoothed,
+                buffer,
+                row,
+                held,
+                int(geo.extrema_h),
+                p.extrema.plateau_tolerance_m,
+                geo.extrema_margin,
+            )
+            return PerceptionResult(
+                raw=values,
+                smoothed=smoothed,
+                averaged=averaged,
+                valid=valid,
+                angles=geo.angles,
+                extrema=extrema_message(averaged, geo.angles, minima, maxima, scan.stamp),
+                stamp=scan.stamp,
+            )
         smooth_kernel(
             ranges,
             float(scan.range_min),

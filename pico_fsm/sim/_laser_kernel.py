@@ -146,3 +146,49 @@ def noise_kernel(
             v = range_max
         r[i] = v
     return r
+
+
+@njit(cache=True, nogil=True)
+def noisy_cast_kernel(
+    angles: np.ndarray,
+    cos_a: np.ndarray,
+    sin_a: np.ndarray,
+    ox: float,
+    oy: float,
+    yaw: float,
+    cy: float,
+    sy: float,
+    axis: np.ndarray,
+    c: np.ndarray,
+    side: np.ndarray,
+    p0: np.ndarray,
+    p1: np.ndarray,
+    eps: float,
+    gauss: np.ndarray,
+    sigma: float,
+    body_u: np.ndarray,
+    body_close_m: float,
+    body_reading_m: float,
+    dust_first: int,
+    dust_stop: int,
+    dust_m: float,
+    range_min: float,
+    range_max: float,
+) -> np.ndarray:
+    """:func:`cast_kernel` then :func:`noise_kernel` in one call (one dispatch a scan, not
+    two): the same true ranges, then the same arithmetic on the same draws."""
+    true = np.full(angles.shape[0], np.inf)
+    cast_kernel(true, angles, cos_a, sin_a, ox, oy, yaw, cy, sy, axis, c, side, p0, p1, eps)
+    return noise_kernel(
+        true,
+        gauss,
+        sigma,
+        body_u,
+        body_close_m,
+        body_reading_m,
+        dust_first,
+        dust_stop,
+        dust_m,
+        range_min,
+        range_max,
+    )

@@ -125,6 +125,65 @@ class RayCaster:
         )
         return out
 
+    def noisy_cast(
+        self,
+        origin_xy: tuple[float, float],
+        yaw: float,
+        angles: np.ndarray,
+        laser: LaserParams,
+        noise: NoiseParams,
+        rng: np.random.Generator,
+    ) -> np.ndarray:
+        """``add_noise(self.cast(origin_xy, yaw, angles), laser, noise, rng)`` in one compiled
+        call (``_laser_kernel.noisy_cast_kernel``): the same ranges, the same draws from
+        ``rng`` in the same order (casting draws none). The laser's scan every tick."""
+        angles = np.ascontiguousarray(angles, dtype=float)
+        n = angles.shape[0]
+        if not (noise.enabled and n and self.edge_count):
+            return add_noise(self.cast(origin_xy, yaw, angles), laser, noise, rng)
+        from pico_fsm.sim._laser_kernel import noisy_cast_kernel
+
+        cos_a, sin_a = self._trig(angles)
+        gauss, body_u, first, stop, d = _noise_draws(n, noise, rng)
+        return noisy_cast_kernel(
+            angles,
+            cos_a,
+            sin_a,
+            float(origin_xy[0]),
+            float(origin_xy[1]),
+            float(yaw),
+            math.cos(yaw),
+            math.sin(yaw),
+            self.axis,
+            self.c,
+            self.side,
+            self.p0,
+            self.p1,
+            _EDGE_EPS,
+            gauss,
+            noise.range_sigma_m,
+            body_u,
+            noise.body_close_m,
+            noise.body_reading_m,
+            first,
+            stop,
+            d,
+            laser.range_min_m,
+            laser.range_max_m,
+        )
+
+    def noisy_cast_numpy(
+        self,
+        origin_xy: tuple[float, float],
+        yaw: float,
+        angles: np.ndarray,
+        laser: LaserParams,
+        noise: NoiseParams,
+        rng: np.random.Generator,
+    ) -> np.ndarray:
+        """:meth:`noisy_cast` in plain numpy (the reference its kernel is tested against)."""
+        return add_noise_numpy(self.cast_numpy(origin_xy, yaw, angles), laser, noise, rng)
+
     def cast_numpy(
         self, origin_xy: tuple[float, float], yaw: float, angles: np.ndarray
     ) -> np.ndarray:
@@ -216,19 +275,7 @@ def add_noise(
         return add_noise_numpy(true_ranges, laser, noise, rng)
     from pico_fsm.sim._laser_kernel import noise_kernel
 
-    none = np.zeros(0)
-    # rng.normal(0, sigma, n) is 0 + sigma * standard_normal(n), draw for draw: the kernel
-    # scales (numpy's Generator draws standard normals faster without a loc and scale)
-    gauss = np.asarray(rng.standard_normal(n)) if noise.range_sigma_m > 0 else none
-    k = min(noise.body_beams, n // 2)
-    # rng.uniform(0, 1, size) is 0 + 1 * rng.random(size), draw for draw (random() skips the
-    # bounds' broadcasting)
-    body_u = rng.random(2 * k) if noise.body_artefact and k > 0 else none
-    first, stop, d = -1, -1, 0.0
-    if noise.dust_probability > 0 and rng.random() < noise.dust_probability:
-        first = int(rng.integers(0, n))
-        d = float(rng.uniform(noise.dust_min_m, noise.dust_max_m))
-        stop = min(first + noise.dust_beams, n)
+    gauss, body_u, first, stop, d = _noise_draws(n, noise, rng)
     return noise_kernel(
         true_ranges,
         gauss,
@@ -242,6 +289,30 @@ def add_noise(
         laser.range_min_m,
         laser.range_max_m,
     )
+
+
+_NONE = np.zeros(0)
+
+
+def _noise_draws(
+    n: int, noise: NoiseParams, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, int, int, float]:
+    """The draws of :func:`add_noise_numpy` for ``n`` beams, in its order: the range noise's
+    standard normals, the body artefact's uniforms, the dust burst's first beam, end and
+    distance (first -1: none)."""
+    # rng.normal(0, sigma, n) is 0 + sigma * standard_normal(n), draw for draw: the kernel
+    # scales (numpy's Generator draws standard normals faster without a loc and scale)
+    gauss = np.asarray(rng.standard_normal(n)) if noise.range_sigma_m > 0 else _NONE
+    k = min(noise.body_beams, n // 2)
+    # rng.uniform(0, 1, size) is 0 + 1 * rng.random(size), draw for draw (random() skips the
+    # bounds' broadcasting)
+    body_u = rng.random(2 * k) if noise.body_artefact and k > 0 else _NONE
+    first, stop, d = -1, -1, 0.0
+    if noise.dust_probability > 0 and rng.random() < noise.dust_probability:
+        first = int(rng.integers(0, n))
+        d = float(rng.uniform(noise.dust_min_m, noise.dust_max_m))
+        stop = min(first + noise.dust_beams, n)
+    return gauss, body_u, first, stop, d
 
 
 def add_noise_numpy(

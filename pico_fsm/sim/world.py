@@ -18,7 +18,7 @@ import pymunk
 from pico_fsm.messages import LaserScan, Pose, Twist
 from pico_fsm.sim import robot as base
 from pico_fsm.sim.faults import FaultStage
-from pico_fsm.sim.laser import RayCaster, add_noise, beam_angles, make_scan
+from pico_fsm.sim.laser import RayCaster, beam_angles, make_scan
 from pico_fsm.sim.maze import Maze, Rect
 from pico_fsm.sim.simconfig import SimConfig
 
@@ -483,5 +483,11 @@ class World:
     def scan(self) -> LaserScan:
         """The laser at the current time, with the configured noise drawn from ``rng``."""
         laser = self.config.laser
-        ranges = add_noise(self.true_ranges(), laser, self.config.noise, self.rng)
+        x, y, yaw = self._body_xya()
+        off = laser.mount_offset_m
+        origin = (x + off * math.cos(yaw), y + off * math.sin(yaw))
+        # add_noise(self.true_ranges(), ...), cast and noise in one compiled call
+        ranges = self.caster.noisy_cast(
+            origin, yaw, self.angles, laser, self.config.noise, self.rng
+        )
         return self.faults.scan(make_scan(ranges, laser, self.time))
