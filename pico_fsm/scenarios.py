@@ -609,13 +609,9 @@ def judge_replay(case: Case, maze: Maze, replayed: Any) -> list[str]:
         out.append(f"did not leave the maze ({replayed.reason}, t={replayed.sim_time_s:.1f} s)")
     if want.states and not _is_subsequence(want.states, replayed.states_visited):
         out.append(f"states {replayed.states_visited} do not contain {list(want.states)} in order")
-    ratio = replayed.exploration_ratio
-    if (
-        want.max_ratio is not None
-        and replayed.solved
-        and ratio is not None
-        and ratio > want.max_ratio
-    ):
+    # (the ratio finds the maze's shortest ways: only where a limit asks for it)
+    ratio = replayed.exploration_ratio if want.max_ratio is not None and replayed.solved else None
+    if want.max_ratio is not None and ratio is not None and ratio > want.max_ratio:
         out.append(f"drove {ratio:.2f} × the shortest way, over {want.max_ratio}")
     return out
 

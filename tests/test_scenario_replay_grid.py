@@ -4,6 +4,7 @@ decision_making.yaml and Drive Safe's ShortcutFailed fire in the scenario suite.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -143,3 +144,41 @@ def test_a_shortcut_into_a_wall_put_up_gives_up_after_max_safety_interruptions(
             n for k, n in result.transitions_fired.items() if k.endswith(" ToMouth→Safety")
         )
     assert 0 < to_safety <= 4 * len(cases)
+
+
+def test_a_replay_over_its_max_ratio_fails_and_no_limit_finds_no_shortest_way() -> None:
+    # judge_replay on a stand-in episode (no run): 10 m driven over a 4 m way out is 2.5 ×
+    from pico_fsm.run import Episode
+
+    sc = load_scenario(SCENARIOS_DIR / "replay_seen_corner.yaml")
+    case = next(iter(scenarios.cases([sc])))
+    maze = scenarios.maze_for(sc, case.width_m)
+    asked: list[int] = []
+
+    def replayed() -> Episode:
+        ep = Episode(maze=maze.name, seed=0, solved=True, reason="exit", distance_m=10.0)
+        ep.states_visited = list(sc.expect.replay.states) if sc.expect.replay else []
+        ep.ways_out_of = lambda: asked.append(1) or (4.0, 3.0)
+        return ep
+
+    limit = sc.expect.replay.max_ratio
+    assert limit is not None and limit < 2.5
+
+    def at_exit(ep: Episode) -> Episode:
+        cell = sc.expect.exit_cell
+        if cell is not None:  # standing in the expected exit
+            from pico_fsm.run import TickRecord
+
+            disc = scenarios._exit_disc(maze, case, cell)
+            ep.trajectory = [TickRecord(0.0, disc.x, disc.y, 0.0, "Exit", 0, 0.0, 0.0, 1.0)]
+        return ep
+
+    failures = scenarios.judge_replay(case, maze, at_exit(replayed()))
+    assert failures == [f"drove 2.50 × the shortest way, over {limit}"], failures
+    assert asked == [1]
+    replay = dataclasses.replace(sc.expect.replay, max_ratio=None)
+    unlimited = dataclasses.replace(
+        case, scenario=dataclasses.replace(sc, expect=dataclasses.replace(sc.expect, replay=replay))
+    )
+    assert scenarios.judge_replay(unlimited, maze, at_exit(replayed())) == []
+    assert asked == [1]  # no limit: the maze's ways out were not looked for

@@ -181,16 +181,14 @@ def extrema_message(
 ) -> Extrema:
     """The Extrema message of these minimum and maximum indices."""
 
+    # A scan has a handful of extrema: a Python float per value (``item``, the same float as
+    # ``tolist``) costs less than a gather and a tolist per array.
+    ang = np.asarray(angles, dtype=float)
+    dist = np.asarray(averaged, dtype=float)
+
     def message(indices: np.ndarray) -> tuple[Extremum, ...]:
-        # (one gather and tolist per array, not two numpy scalars per extremum: same floats)
-        at = np.asarray(indices, dtype=np.int64)
         return tuple(
-            map(
-                Extremum,
-                at.tolist(),
-                np.asarray(angles, dtype=float)[at].tolist(),
-                np.asarray(averaged, dtype=float)[at].tolist(),
-            )
+            [Extremum(i, ang.item(i), dist.item(i)) for i in np.asarray(indices).tolist()]
         )
 
     return Extrema(minima=message(minima), maxima=message(maxima), stamp=stamp)
