@@ -115,23 +115,27 @@ class Pipeline:
         values = np.empty(g.n)
         valid = np.empty(g.n, dtype=bool)
         smoothed = np.empty(g.n)
+        # smoothing's inputs and outputs, the same for the fused call and smooth_kernel
+        smooth_args = (
+            ranges,
+            float(scan.range_min),
+            float(scan.range_max),
+            s.body_threshold_m,
+            g.ignored,
+            g.room,
+            s.band_near_m,
+            s.band_far_m,
+            float(g.h_near),
+            float(g.h_far),
+            values,
+            valid,
+            smoothed,
+        )
         if self.averager.method == "mean" and p.extrema.min_prominence_m <= 0.0:
             # the three nodes in one compiled call (the same values as the calls below)
             buffer, row, held = self.averager.reserve(g.n)
             averaged, minima, maxima = perceive_kernel(
-                ranges,
-                float(scan.range_min),
-                float(scan.range_max),
-                s.body_threshold_m,
-                g.ignored,
-                g.room,
-                s.band_near_m,
-                s.band_far_m,
-                float(g.h_near),
-                float(g.h_far),
-                values,
-                valid,
-                smoothed,
+                *smooth_args,
                 buffer,
                 row,
                 held,
@@ -148,21 +152,7 @@ class Pipeline:
                 extrema=extrema_message(averaged, geo.angles, minima, maxima, scan.stamp),
                 stamp=scan.stamp,
             )
-        smooth_kernel(
-            ranges,
-            float(scan.range_min),
-            float(scan.range_max),
-            s.body_threshold_m,
-            g.ignored,
-            g.room,
-            s.band_near_m,
-            s.band_far_m,
-            float(g.h_near),
-            float(g.h_far),
-            values,
-            valid,
-            smoothed,
-        )
+        smooth_kernel(*smooth_args)
         averaged = self.averager.push_compiled(smoothed)
         extrema = find_extrema(
             averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp, geo.extrema_margin
