@@ -72,9 +72,10 @@ states:
       # its maze axis (the nearest beam within ±window_deg). Two crossings the views show a way
       # between — one straight down an opening of the other, within lateral_m of its line, or
       # round a corner where two openings' views meet — are linked if the view reaches within
-      # short_m of the far crossing (the corner), the link at most max_link_m long.
+      # short_m of the far crossing (the corner), the link at most max_link_m long (two 2-cell arms
+      # of 1.4 m corridors and their crossings' half-widths: 6 m was too short).
       - name: record_view
-        params: {window_deg: 2.0, lateral_m: 0.35, short_m: 0.15, max_link_m: 6.0}
+        params: {window_deg: 2.0, lateral_m: 0.35, short_m: 0.15, max_link_m: 8.0}
 
   - name: Turning
     description: Drive message 0 — turn on the spot towards the chosen opening.

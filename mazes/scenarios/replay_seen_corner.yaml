@@ -18,7 +18,7 @@ maze:
     o---o---o   o---o---o
     |       | ^ |       |
     o---o---o---o---o---o
-widths_m: [0.8, 1.0, 1.2]
+widths_m: [0.8, 1.0, 1.2, 1.4]
 choice: right
 seeds: [0, 1]
 expect:

@@ -371,7 +371,7 @@ class MapGraph:
         from_xy: XY,
         lateral_m: float = 0.35,
         short_m: float = 0.15,
-        max_link_m: float = 6.0,
+        max_link_m: float = 8.0,
     ) -> None:
         """At crossing ``node`` the laser, at ``from_xy``, shows the way free ``depths[d]``
         metres along absolute direction ``d``. Each opening keeps the longest depth seen from

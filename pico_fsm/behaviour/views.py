@@ -48,7 +48,7 @@ def record_view(
     window_deg: float = 2.0,
     lateral_m: float = 0.35,
     short_m: float = 0.15,
-    max_link_m: float = 6.0,
+    max_link_m: float = 8.0,
 ) -> None:
     """At a crossing centre (after ``choose_direction`` arrived there): how far each opening's
     maze axis reads free (``axis_depths``) goes to the mapped graph, which links crossings the
