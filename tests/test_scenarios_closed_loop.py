@@ -45,7 +45,7 @@ def test_every_crossing_type_has_scenarios() -> None:
         "right_corner",
         "dead_end",
     } <= expected
-    assert {c.width_m for c in CASES} == {0.8, 1.0, 1.2}
+    assert {0.8, 1.0, 1.2} <= {c.width_m for c in CASES}  # replay_seen_corner adds 1.4 m
     assert all(c.scenario.sensors.noise and c.scenario.sensors.dust for c in CASES)
 
 
