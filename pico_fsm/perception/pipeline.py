@@ -143,20 +143,19 @@ class Pipeline:
                 p.extrema.plateau_tolerance_m,
                 geo.extrema_margin,
             )
-            return PerceptionResult(
-                raw=values,
-                smoothed=smoothed,
-                averaged=averaged,
-                valid=valid,
-                angles=geo.angles,
-                extrema=extrema_message(averaged, geo.angles, minima, maxima, scan.stamp),
-                stamp=scan.stamp,
+            extrema = extrema_message(averaged, geo.angles, minima, maxima, scan.stamp)
+        else:
+            smooth_kernel(*smooth_args)
+            averaged = self.averager.push_compiled(smoothed)
+            extrema = find_extrema(
+                averaged,
+                valid,
+                geo.angles,
+                p.extrema,
+                geo.extrema_h,
+                scan.stamp,
+                geo.extrema_margin,
             )
-        smooth_kernel(*smooth_args)
-        averaged = self.averager.push_compiled(smoothed)
-        extrema = find_extrema(
-            averaged, valid, geo.angles, p.extrema, geo.extrema_h, scan.stamp, geo.extrema_margin
-        )
         return PerceptionResult(
             raw=values,
             smoothed=smoothed,
