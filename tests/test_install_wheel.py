@@ -65,7 +65,10 @@ def test_wheel_install_runs_check_and_run_from_another_directory(tmp_path: Path)
     (wheel,) = wheels.glob("pico_fsm-*.whl")
 
     venv = tmp_path / "venv"
-    assert run(sys.executable, "-m", "venv", str(venv), cwd=tmp_path).returncode == 0
+    # Without its own pip (ensurepip costs ~3 s of CPU): this environment's pip installs into
+    # it (``--python``).
+    done = run(sys.executable, "-m", "venv", "--without-pip", str(venv), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
     py = venv / "bin" / "python"
     # The dependencies come from this environment: a .pth path entry (not a site dir, so this
     # environment's editable pico_fsm is not seen).
@@ -73,7 +76,18 @@ def test_wheel_install_runs_check_and_run_from_another_directory(tmp_path: Path)
         str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])", cwd=tmp_path
     ).stdout.strip()
     (Path(site) / "borrowed.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    done = run(str(py), "-m", "pip", "install", "-q", "--no-deps", str(wheel), cwd=tmp_path)
+    done = run(
+        sys.executable,
+        "-m",
+        "pip",
+        "--python",
+        str(py),
+        "install",
+        "-q",
+        "--no-deps",
+        str(wheel),
+        cwd=tmp_path,
+    )
     assert done.returncode == 0, done.stderr
 
     _copy_kernel_cache(ROOT / "pico_fsm", Path(site) / "pico_fsm")

@@ -288,3 +288,42 @@ def test_line_of_sight_kernel_equals_numpy_and_visible_uses_it(seed: int) -> Non
     free = ~blocked_numpy(ox, oy, fx / d, fy / d, d, 0.35)
     got = shortcut.visible(p, pts, 0.35)
     assert not (got & ~free).any() and got.any() and not free.all()
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_percept_nearest_m_equals_safety_ranges_and_nearest_obstacle(seed: int) -> None:
+    # wall_too_close's fused call: the distance and the remembered safety ranges are those of
+    # the numpy safety ranges and nearest_obstacle, with minima, dust, NaN and masks
+    from pico_fsm.behaviour import geometry
+    from pico_fsm.messages import Extrema, Extremum, Percept
+
+    rng = np.random.default_rng(seed)
+    n = ANGLES.size
+    fused = 0
+    for k in range(150):
+        averaged = rng.uniform(0.3, 3.0, n)
+        raw = averaged + rng.normal(0.0, 0.02, n)
+        first = int(rng.integers(0, n - 40))
+        raw[first : first + int(rng.integers(1, 40))] = rng.uniform(0.05, 0.6)  # a wall end
+        raw[rng.integers(0, n, 5)] = rng.choice([np.nan, np.inf, -np.inf])
+        if k % 5 == 0:
+            averaged[rng.integers(0, n, 30)] = rng.choice([np.inf, np.nan])
+        valid = rng.uniform(size=n) > 0.05 if k % 3 else None
+        minima = tuple(
+            Extremum(int(i), float(ANGLES[i]), float(rng.uniform(0.1, 2.0)))
+            for i in rng.integers(0, n, int(rng.integers(0, 4)))
+        )
+        p = Percept(0.0, Extrema(minima, ()), averaged, ANGLES, raw=raw, valid=valid)
+        for view, window, margin in ((125.0, 5.0, 0.08), (45.0, 2.0, 0.03), (180.0, 0.1, 0.0)):
+            view_rad = np.radians(view)
+            with np.errstate(invalid="ignore"):  # (inf - inf: no beam replaced there)
+                ranges = safety_ranges_numpy(averaged, ANGLES, raw, valid, window, margin)
+            near = geometry.nearest_obstacle(minima, ranges, ANGLES, view_rad)
+            want = near[1] if near is not None else np.inf
+            fused += geometry._fuses(p, view_rad)
+            geometry._SAFETY_MEMO.percept = None  # as at a new tick
+            got = geometry.percept_nearest_m(p, view_rad, window, margin)
+            assert got == want or (np.isnan(got) and np.isnan(want))
+            remembered = geometry.percept_safety_ranges(p, window, margin)
+            assert np.array_equal(remembered, ranges, equal_nan=True)
+    assert fused > 300  # the fused call did the work

@@ -19,8 +19,7 @@ from pico_fsm.behaviour.controllers import (
     turned_rad,
 )
 from pico_fsm.behaviour.geometry import (
-    nearest_obstacle,
-    percept_safety_ranges,
+    percept_nearest_m,
     sector,
     wrap_angle,
 )
@@ -90,10 +89,7 @@ def _nearest_m(
 ) -> float:
     if pico.percept is None:
         return math.inf
-    p = pico.percept
-    ranges = percept_safety_ranges(p, raw_window_deg, corner_margin_m)
-    near = nearest_obstacle(p.extrema.minima, ranges, p.angles, math.radians(view_deg))
-    return near[1] if near is not None else math.inf
+    return percept_nearest_m(pico.percept, math.radians(view_deg), raw_window_deg, corner_margin_m)
 
 
 @library.condition("wall_too_close")

@@ -431,6 +431,9 @@ def safety_ranges(
     return out if replaced else averaged
 
 
+_safety_ranges_compiled = safety_ranges  # (tools/bench_run.py swaps in the numpy reference)
+
+
 def safety_ranges_numpy(
     averaged: np.ndarray,
     angles: np.ndarray,
@@ -490,3 +493,61 @@ def percept_safety_ranges(
             p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m
         )
     return _SAFETY_MEMO.ranges[key]
+
+
+def percept_nearest_m(
+    percept: Percept, view_rad: float, raw_window_deg: float, corner_margin_m: float
+) -> float:
+    """The distance of ``nearest_obstacle(percept's minima, percept_safety_ranges(...),
+    angles, view_rad)``, inf when there is none: Safety's guards every tick. When the safety
+    ranges of this percept are not known yet, one compiled call computes them (remembered as
+    :func:`percept_safety_ranges` would) and the nearest range of the view; the same values
+    (``tests/test_kernels_match_numpy.py``)."""
+    memo = _SAFETY_MEMO
+    key = (raw_window_deg, corner_margin_m)
+    if memo.percept is percept and key in memo.ranges or not _fuses(percept, view_rad):
+        ranges = percept_safety_ranges(percept, raw_window_deg, corner_margin_m)
+        near = nearest_obstacle(percept.extrema.minima, ranges, percept.angles, view_rad)
+        return near[1] if near is not None else math.inf
+    from pico_fsm.perception._kernels import safety_nearest_kernel
+
+    if memo.percept is not percept:
+        memo.percept, memo.ranges = percept, {}
+    averaged, angles, raw, valid = percept.ranges, percept.angles, percept.raw, percept.valid
+    step = abs(float(angles[1] - angles[0])) or 1.0  # as safety_ranges
+    half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+    if valid is None or valid.shape != raw.shape:
+        valid = np.ones(raw.shape, dtype=bool)
+    view = _view_beams(angles, view_rad)
+    start = int(view[0])
+    out = np.empty(averaged.shape)
+    replaced, i = safety_nearest_kernel(
+        averaged,
+        np.ascontiguousarray(raw, dtype=np.float64),
+        np.ascontiguousarray(valid, dtype=bool),
+        half,
+        float(corner_margin_m),
+        1.0,  # safety_ranges' near_m
+        out,
+        start,
+        start + view.size,
+    )
+    memo.ranges[key] = out if replaced else averaged
+    best = closest(percept.extrema.minima)
+    if i >= 0 and (best is None or out[i] < best.distance):
+        return float(out[i])
+    return best.distance if best is not None else math.inf
+
+
+def _fuses(percept: Percept, view_rad: float) -> bool:
+    # Whether percept_nearest_m's one call gives what safety_ranges and nearest_obstacle's
+    # compiled path give: the compiled safety ranges in use, a scan and raw ranges of one
+    # length, and a view of contiguous beams.
+    if safety_ranges is not _safety_ranges_compiled:
+        return False
+    angles, raw = percept.angles, percept.raw
+    n = len(angles)
+    if raw is None or n < 2 or not _is_scan_array(percept.ranges, n) or raw.shape != (n,):
+        return False
+    view = _view_beams(angles, view_rad)
+    return bool(view.size) and view.size == int(view[-1]) - int(view[0]) + 1

@@ -250,6 +250,45 @@ def safety_kernel(
     """``behaviour.geometry.safety_ranges`` into ``out`` (a copy of ``averaged``): where the
     running median of the valid finite raw beams over 2·half+1 beams lies more than
     ``corner_margin_m`` below the averaged range, it replaces it. Returns how many it replaced."""
+    return _safety_into(averaged, raw, valid, half, corner_margin_m, near_m, out)
+
+
+@njit(cache=True, nogil=True)
+def safety_nearest_kernel(
+    averaged: np.ndarray,
+    raw: np.ndarray,
+    valid: np.ndarray,
+    half: int,
+    corner_margin_m: float,
+    near_m: float,
+    out: np.ndarray,
+    start: int,
+    stop: int,
+) -> tuple[int, int]:
+    """:func:`safety_kernel` and then :func:`nearest_kernel` of ``out`` over ``[start, stop)``
+    (no mask) in one call: (how many replaced, the index of the smallest finite range or -1).
+    Safety's ``wall_too_close`` every tick (``behaviour.geometry.percept_nearest_m``)."""
+    replaced = _safety_into(averaged, raw, valid, half, corner_margin_m, near_m, out)
+    best = np.inf
+    at = -1
+    for i in range(start, stop):
+        v = out[i]
+        if v < best and math.isfinite(v):
+            best = v
+            at = i
+    return replaced, at
+
+
+@njit(cache=True, nogil=True)
+def _safety_into(
+    averaged: np.ndarray,
+    raw: np.ndarray,
+    valid: np.ndarray,
+    half: int,
+    corner_margin_m: float,
+    near_m: float,
+    out: np.ndarray,
+) -> int:
     n = raw.shape[0]
     values = np.empty(n)
     for i in range(n):
