@@ -514,6 +514,7 @@ def percept_nearest_m(
     if memo.percept is not percept:
         memo.percept, memo.ranges = percept, {}
     averaged, angles, raw, valid = percept.ranges, percept.angles, percept.raw, percept.valid
+    assert raw is not None  # (_fuses)
     step = abs(float(angles[1] - angles[0])) or 1.0  # as safety_ranges
     half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
     if valid is None or valid.shape != raw.shape:
