@@ -126,6 +126,7 @@ states:
       clean scans, then go on in the state it interrupted.
     drive: 1
     controller: stop
+    on_enter: [mark_blind]  # a look round interrupted leaves the time blind out
   - name: Stuck
     description: No odometry progress for too long.
     drive: 0

@@ -515,7 +515,7 @@ transitions:
     dest: EnterCrossing
     conditions:
       - {name: looked_round, params: {seconds: 10.5}}
-      - {name: came_from, params: {state: EnterCrossing}}
+      - {name: looked_from, params: {state: EnterCrossing}}  # Blind may have come between
     before: [resume_crossing]
   - name: LookedRound  # a full turn at angular_speed_rps: 2π / 0.6 rad/s
     source: RoomLook

@@ -13,6 +13,10 @@ from pico_fsm.behaviour.signs import (
     aim_at_sign,
     at_sign_goal,
     facing_sign_way,
+    looked_from,
+    looked_round,
+    mark_blind,
+    mark_looked_round,
     room_sign,
     room_sign_goal,
     to_sign_goal,
@@ -106,3 +110,41 @@ def test_aiming_takes_only_what_room_sign_found_on_the_same_tick() -> None:
     pico.percept = dataclasses.replace(pico.percept, t=pico.percept.t + 0.025)
     aim_at_sign(pico)
     assert pico.memory.sign_goal_xy is None and not pico.memory.signs_decided
+
+
+def at(pico: Pico, t: float) -> None:
+    """The same view, at simulated time ``t``."""
+    assert pico.percept is not None
+    pico.percept = dataclasses.replace(pico.percept, t=t)
+
+
+def test_a_look_round_interrupted_by_blind_goes_on_without_the_time_blind() -> None:
+    """RoomLook's look lasts ``seconds`` of turning: Blind's stops (dropouts every second or
+    so) neither restart it nor count towards it, and it keeps the state it began from."""
+    pico = pico_seeing(MOUTH_SIGN)
+    at(pico, 10.0)
+    pico.previous_state, pico.state_entered_t = "DriveSafe_EnterCrossing", pico.t
+    mark_looked_round(pico)
+    for _ in range(12):  # 0.8 s of turning, then 0.5 s blind, twelve times over
+        at(pico, pico.t + 0.8)
+        assert not looked_round(pico, seconds=10.5)
+        mark_blind(pico)
+        at(pico, pico.t + 0.5)
+        pico.previous_state, pico.state_entered_t = "Blind", pico.t
+        mark_looked_round(pico)
+    assert pico.t - pico.state_entered_t < 10.5
+    assert looked_round(pico, seconds=9.5) and not looked_round(pico, seconds=9.7)
+    assert looked_from(pico, "DriveSafe_EnterCrossing") and not looked_from(pico, "Blind")
+    assert pico.memory.looked_round_t == 10.0  # where the look began: resume_crossing's
+
+
+def test_a_new_look_round_starts_afresh() -> None:
+    pico = pico_seeing(MOUTH_SIGN)
+    at(pico, 10.0)
+    pico.previous_state, pico.state_entered_t = "DriveSafe_Room", 10.0
+    mark_looked_round(pico)
+    at(pico, pico.t + 11.0)
+    assert looked_round(pico, seconds=10.5)
+    pico.previous_state, pico.state_entered_t = "DriveSafe_Room", pico.t
+    mark_looked_round(pico)
+    assert not looked_round(pico, seconds=10.5) and looked_from(pico, "DriveSafe_Room")

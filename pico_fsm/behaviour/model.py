@@ -77,6 +77,11 @@ class Memory:
     sign_way_rad: float | None = None
     looked_round_xy: tuple[float, float] | None = None
     looked_round_t: float | None = None  # simulated s
+    # The look going on (RoomLook): when it began, less the time Blind interrupted it, and the
+    # state it began from (Blind's history brings PICO back into it, not anew).
+    look_t: float | None = None  # simulated s
+    look_from: str = ""
+    blind_t: float | None = None  # when Blind last began (``mark_blind``), simulated s
     # Strategy objects used without a mapper (``choose_direction``), one per strategy name.
     strategies: dict[str, Any] = field(default_factory=dict)
     rng: Any = None  # the run's seeded numpy Generator (set by the runtime)

@@ -23,6 +23,7 @@ import numpy as np
 from pico_fsm.behaviour.geometry import wrap_angle
 from pico_fsm.behaviour.model import Pico, found_now, remember_found
 from pico_fsm.behaviour.registry import library
+from pico_fsm.fsm import StateName
 from pico_fsm.messages import STOP, ConfirmedSign, Percept, Twist
 
 QUARTERS = {0: "ahead", 1: "left", -1: "right", 2: "back", -2: "back"}
@@ -382,10 +383,18 @@ def look_round_due(pico: Pico, camera: bool = True, min_apart_m: float = 2.0) ->
 
 @library.action("mark_looked_round")
 def mark_looked_round(pico: Pico) -> None:
-    """Remember where PICO looked round (``look_round_due``), and when (``resume_crossing``)."""
+    """Remember where PICO looked round (``look_round_due``), when (``resume_crossing``) and
+    from which state (``looked_from``). Back from Blind the look goes on: the time blind does
+    not count towards ``looked_round`` (with frequent dropouts it never came round)."""
+    mem = pico.memory
+    if pico.previous_state == "Blind" and mem.look_t is not None and mem.blind_t is not None:
+        mem.look_t += pico.t - mem.blind_t
+        return
+    mem.look_t = pico.t
+    mem.look_from = pico.previous_state
     if pico.percept is not None:
-        pico.memory.looked_round_xy = (pico.percept.odometry.x, pico.percept.odometry.y)
-        pico.memory.looked_round_t = pico.t
+        mem.looked_round_xy = (pico.percept.odometry.x, pico.percept.odometry.y)
+        mem.looked_round_t = pico.t
 
 
 @library.controller("look_round")
@@ -414,8 +423,23 @@ def room_ahead_to_look(
 @library.condition("looked_round")
 def looked_round(pico: Pico, seconds: float = 10.5) -> bool:
     """RoomLook has turned for ``seconds``: once round at ``look_round``'s speed (2π / 0.6
-    rad/s is 10.5 s)."""
-    return pico.t - pico.state_entered_t > seconds
+    rad/s is 10.5 s), the time Blind stopped it aside (``mark_looked_round``)."""
+    began = pico.memory.look_t
+    return pico.t - (pico.state_entered_t if began is None else began) > seconds
+
+
+@library.condition("looked_from")
+def looked_from(pico: Pico, state: StateName) -> bool:
+    """The look going on began from ``state`` (or inside it): ``came_from`` for RoomLook, which
+    Blind may have interrupted since."""
+    prev = pico.memory.look_from
+    return prev == state or prev.startswith(state + "_")
+
+
+@library.action("mark_blind")
+def mark_blind(pico: Pico) -> None:
+    """Remember when Blind began: the state it interrupted may leave its time out."""
+    pico.memory.blind_t = pico.t
 
 
 @library.condition("sign_goal_lost")
