@@ -68,6 +68,27 @@ states:
           sign_behind_widths: 1.2
           sign_lateral_widths: 0.8
           sign_axis_tolerance_deg: 30.0
+          # A dead end seen from the crossing is not driven: an unexplored opening whose far
+          # wall reads at most dead_end_max_depth_m away, every beam within ±dead_end_sector_deg
+          # of its axis that ends dead_end_from_m or more along it (past the crossing: half the
+          # widest corridor and a margin) ending within dead_end_half_width_m of the axis and
+          # within dead_end_wall_margin_m of its side wall's line (no gap a corridor could
+          # leave by), the far wall near enough for a gap of dead_end_min_gap_m (the narrowest
+          # corridor) to show behind that line, is recorded a dead end (code 4) at once. A beam
+          # that does not read leaves the opening open.
+          dead_ends_seen: true
+          dead_end_max_depth_m: 6.0
+          dead_end_from_m: 0.85
+          dead_end_half_width_m: 1.0
+          dead_end_sector_deg: 45.0
+          dead_end_wall_margin_m: 0.1
+          dead_end_min_gap_m: 0.7
+          dead_end_min_line_m: 0.25
+          dead_end_keep_last: false
+          # Then, of the unexplored openings, the strategy chooses among those that read free
+          # along their maze axis within deepest_margin_m of the farthest (off: all of them).
+          deepest_first: false
+          deepest_margin_m: 0.5
       # For the mapped graph (a replay's shortest way): how far each opening reads free along
       # its maze axis (the nearest beam within ±window_deg). Two crossings the views show a way
       # between — one straight down an opening of the other, within lateral_m of its line, or

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from pico_fsm.behaviour.arms import SIDE_BEARINGS, axis_offset_rad, closed_arm
 from pico_fsm.behaviour.compass import axis_of, axis_within, sample_drift, update_drift
 from pico_fsm.behaviour.controllers import (
     mouth_xy,
@@ -21,6 +22,7 @@ from pico_fsm.behaviour.geometry import (
     near_minima,
     scan_points,
 )
+from pico_fsm.behaviour.mapper import Mapper
 from pico_fsm.behaviour.model import Pico
 from pico_fsm.behaviour.registry import library
 from pico_fsm.behaviour.replay import ReplayError, ReplayPlan
@@ -145,6 +147,37 @@ def open_space_sides(
     return sides
 
 
+def _closed_sides(pico: Pico, sides: list[str], **params: float) -> list[str]:
+    """Of ``sides``, those whose arm the latest scan shows closed (arms.closed_arm), each
+    along its maze axis (the heading corrected by the compass drift)."""
+    p = pico.percept
+    if p is None or not len(p.angles) or not sides:
+        return []
+    ranges = p.raw if p.raw is not None else p.ranges
+    valid = p.valid if p.raw is not None else None
+    offset = axis_offset_rad(p.odometry.yaw, pico.memory.yaw_drift_rad or 0.0)
+    return [
+        side
+        for side in sides
+        if closed_arm(p.angles, ranges, valid, SIDE_BEARINGS[side] + offset, **params)
+    ]
+
+
+def _deepest(pico: Pico, sides: list[str], margin_m: float) -> list[str]:
+    """Of ``sides``, those whose maze axis reads free within ``margin_m`` of the farthest."""
+    p = pico.percept
+    if p is None or not len(p.angles) or len(sides) < 2:
+        return []
+    offset = axis_offset_rad(p.odometry.yaw, pico.memory.yaw_drift_rad or 0.0)
+    depth: dict[str, float] = {}
+    for side in sides:
+        axis_deg = math.degrees(SIDE_BEARINGS[side] + offset)
+        reading = nearest_in(pico, axis_deg - 2.0, axis_deg + 2.0)
+        depth[side] = reading[1] if reading is not None else math.inf
+    far = max(depth.values())
+    return [s for s in sides if depth[s] >= far - margin_m]
+
+
 @library.action("choose_direction")
 def choose_direction(
     pico: Pico,
@@ -160,6 +193,17 @@ def choose_direction(
     sign_behind_widths: float = 1.2,
     sign_lateral_widths: float = 0.8,
     sign_axis_tolerance_deg: float = 30.0,
+    dead_ends_seen: bool = True,
+    dead_end_max_depth_m: float = 6.0,
+    dead_end_from_m: float = 0.85,
+    dead_end_half_width_m: float = 1.0,
+    dead_end_sector_deg: float = 45.0,
+    dead_end_wall_margin_m: float = 0.1,
+    dead_end_min_gap_m: float = 0.7,
+    dead_end_min_line_m: float = 0.25,
+    dead_end_keep_last: bool = False,
+    deepest_first: bool = False,
+    deepest_margin_m: float = 0.5,
 ) -> None:
     """Choose the way out of this crossing (memory.turn_choice) by the Mapper, or by the strategy.
 
@@ -177,6 +221,15 @@ def choose_direction(
     unexplored opening: a sign at most ``sign_ahead_widths`` corridor widths ahead,
     ``sign_behind_widths`` behind and ``sign_lateral_widths`` to a side;
     ``sign_axis_tolerance_deg``: how far off a quarter turn the sign's direction may be.
+    ``dead_ends_seen``: an unexplored opening the laser shows closed — its far wall at most
+    ``dead_end_max_depth_m`` away, every beam within ±``dead_end_sector_deg`` of its axis that
+    ends ``dead_end_from_m`` or more along it ending within ``dead_end_half_width_m`` of the
+    axis and within ``dead_end_wall_margin_m`` of its side wall's line, the far wall near
+    enough for a gap of ``dead_end_min_gap_m`` to show, no side wall nearer its axis than
+    ``dead_end_min_line_m`` (pico_fsm.behaviour.arms.closed_arm) — is a dead end at once
+    (``Mapper.dead_seen``); with ``dead_end_keep_last`` not the last unexplored one.
+    ``deepest_first``: else, of the unexplored openings, the strategy chooses among those that
+    read free (along their maze axis) within ``deepest_margin_m`` of the farthest.
     """
     from pico_fsm.behaviour.signs import mark_used, sign_choice
 
@@ -212,8 +265,26 @@ def choose_direction(
         for side in prefer:  # the way out in view through an opening of this crossing: open
             if side in options:
                 mapper.open_seen(side)
+        if dead_ends_seen and isinstance(mapper, Mapper):
+            unexplored = mapper.unexplored()
+            for side in _closed_sides(
+                pico,
+                [o for o in unexplored if o not in prefer],
+                max_depth_m=dead_end_max_depth_m,
+                from_m=dead_end_from_m,
+                half_width_m=dead_end_half_width_m,
+                sector_deg=dead_end_sector_deg,
+                wall_margin_m=dead_end_wall_margin_m,
+                min_gap_m=dead_end_min_gap_m,
+                min_line_m=dead_end_min_line_m,
+            ):
+                if dead_end_keep_last and len(mapper.unexplored()) < 2:
+                    break  # the last way on is driven, not turned back from
+                mapper.dead_seen(side)
         if sign is not None and not set(prefer) & set(options):  # open space comes first
             prefer = [sign[0]]
+        if deepest_first and isinstance(mapper, Mapper) and not set(prefer) & set(options):
+            prefer = _deepest(pico, mapper.unexplored(), deepest_margin_m)
         try:
             choice = mapper.choose(strategy, prefer=prefer)
         except ReplayError as lost:  # the plan does not fit this crossing: LostAtCrossing

@@ -280,6 +280,31 @@ class Mapper(RoomMapping):
             self._choice = None
             log.debug("mapper: open space seen %s at %s: open", direction, node.code())
 
+    def unexplored(self) -> list[str]:
+        """The unexplored openings (right / ahead / left) of the crossing arrived at."""
+        if not self._awaiting or self._loop_uturn or self._room_pass or not self._nodes:
+            return []
+        code = self._nodes[-1].code()
+        return [SLOTS[s] for s in (1, 2, 3) if code[s] == OPEN]
+
+    def dead_seen(self, direction: str) -> bool:
+        """At the crossing arrived at, the laser shows the unexplored opening ``direction``
+        (right / ahead / left) closed: its far wall near, its side walls unbroken up to it
+        (:func:`pico_fsm.behaviour.arms.closed_arm`). It is a dead end (4) at once, as if
+        driven in and back. Returns whether the opening was so recorded."""
+        if not self._awaiting or self._loop_uturn or self._room_pass or not self._nodes:
+            return False
+        node = self._nodes[-1]
+        if node.room or direction not in SLOT or direction == "back":
+            return False
+        d = absolute(node.frame, SLOT[direction])
+        if node.cells[d] != OPEN:
+            return False
+        node.cells[d] = DEAD_END
+        self._choice = None
+        log.debug("mapper: dead end seen %s at %s", direction, node.code())
+        return True
+
     def choose(self, strategy: str | None = None, prefer: Sequence[str] = ()) -> str:
         """The direction to take at the current node: an unexplored opening, else back.
 
