@@ -84,9 +84,13 @@ states:
           dead_end_wall_margin_m: 0.1
           dead_end_min_gap_m: 0.7
           dead_end_min_line_m: 0.25
-          dead_end_keep_last: false
+          # ... but not the last unexplored opening: turned back at a corner by a view, PICO left
+          # the crossing the way it came in and got lost in the corner (EMC pick 10 s825332 s0:
+          # timeout; pick 5 s153218 4.9 -> 8.2): that one is driven, as before.
+          dead_end_keep_last: true
           # Then, of the unexplored openings, the strategy chooses among those that read free
-          # along their maze axis within deepest_margin_m of the farthest (off: all of them).
+          # along their maze axis within deepest_margin_m of the farthest (off: all of them;
+          # on, seed 0 of EMC picks 0-6: mean ratio 1.733 -> 1.742, mixed, pick 3 1.51 -> 1.63).
           deepest_first: false
           deepest_margin_m: 0.5
       # For the mapped graph (a replay's shortest way): how far each opening reads free along

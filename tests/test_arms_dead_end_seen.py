@@ -11,8 +11,11 @@ import math
 import numpy as np
 import pytest
 
+from pico_fsm.behaviour import actions as a
 from pico_fsm.behaviour.arms import SIDE_BEARINGS, axis_offset_rad, closed_arm
 from pico_fsm.behaviour.mapper import Mapper
+from pico_fsm.behaviour.model import Pico
+from pico_fsm.messages import Extrema, Percept, Pose, Situation
 from tests.test_perception_scenes import HOKUYO, exact_ranges
 
 RIGHT = SIDE_BEARINGS["right"]
@@ -134,3 +137,45 @@ def test_a_wall_stub_near_the_axis_is_no_arm_to_tell_by() -> None:
     segments = _t_crossing(arm_len_m=1.0, half_m=0.45)
     segments.append((-0.15, -0.95, -0.15, -1.45))
     assert not closed_arm(_angles(), _scan(segments), None, RIGHT)
+
+
+def _percept(segments: list[tuple[float, float, float, float]]) -> Percept:
+    angles = _angles()
+    return Percept(0.0, Extrema((), ()), _scan(segments), angles, Pose(0.0, 0.0, 0.0))
+
+
+def test_choose_direction_does_not_drive_the_dead_end_it_sees() -> None:
+    situation = Situation(
+        "right_straight", frozenset({"right", "ahead", "back"}), True, (3, 1, 1, 0)
+    )
+    mapper = Mapper("right_first")
+    pico = Pico(situation=situation, mapper=mapper, percept=_percept(_t_crossing()))
+    a.choose_direction(pico)
+    assert pico.memory.turn_choice == "ahead"  # right_first, but the right arm is seen closed
+    mapper = Mapper("right_first")
+    pico = Pico(situation=situation, mapper=mapper, percept=_percept(_t_crossing()))
+    a.choose_direction(pico, dead_ends_seen=False)
+    assert pico.memory.turn_choice == "right"
+
+
+def test_the_last_way_on_is_driven_even_if_it_looks_closed() -> None:
+    corner = Situation("right_corner", frozenset({"right", "back"}), True, (3, 1, 0, 0))
+    walled = [*_t_crossing(), (0.45, -0.45, 0.45, 0.45)]  # the way ahead walled off
+    pico = Pico(situation=corner, mapper=Mapper("right_first"), percept=_percept(walled))
+    a.choose_direction(pico)
+    assert pico.memory.turn_choice == "right"
+    pico = Pico(situation=corner, mapper=Mapper("right_first"), percept=_percept(walled))
+    a.choose_direction(pico, dead_end_keep_last=False)
+    assert pico.memory.turn_choice == "back"
+
+
+def test_deepest_first_takes_the_opening_that_reads_free_farthest() -> None:
+    situation = Situation(
+        "right_straight", frozenset({"right", "ahead", "back"}), True, (3, 1, 1, 0)
+    )
+    for deepest, expected in ((True, "ahead"), (False, "right")):
+        pico = Pico(
+            situation=situation, mapper=Mapper("right_first"), percept=_percept(_t_crossing())
+        )
+        a.choose_direction(pico, dead_ends_seen=False, deepest_first=deepest)
+        assert pico.memory.turn_choice == expected

@@ -201,7 +201,7 @@ def choose_direction(
     dead_end_wall_margin_m: float = 0.1,
     dead_end_min_gap_m: float = 0.7,
     dead_end_min_line_m: float = 0.25,
-    dead_end_keep_last: bool = False,
+    dead_end_keep_last: bool = True,
     deepest_first: bool = False,
     deepest_margin_m: float = 0.5,
 ) -> None:
