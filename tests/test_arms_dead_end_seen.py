@@ -150,7 +150,7 @@ def test_choose_direction_does_not_drive_the_dead_end_it_sees() -> None:
     )
     mapper = Mapper("right_first")
     pico = Pico(situation=situation, mapper=mapper, percept=_percept(_t_crossing()))
-    a.choose_direction(pico)
+    a.choose_direction(pico, dead_ends_seen=True)
     assert pico.memory.turn_choice == "ahead"  # right_first, but the right arm is seen closed
     mapper = Mapper("right_first")
     pico = Pico(situation=situation, mapper=mapper, percept=_percept(_t_crossing()))
@@ -162,10 +162,10 @@ def test_the_last_way_on_is_driven_even_if_it_looks_closed() -> None:
     corner = Situation("right_corner", frozenset({"right", "back"}), True, (3, 1, 0, 0))
     walled = [*_t_crossing(), (0.45, -0.45, 0.45, 0.45)]  # the way ahead walled off
     pico = Pico(situation=corner, mapper=Mapper("right_first"), percept=_percept(walled))
-    a.choose_direction(pico)
+    a.choose_direction(pico, dead_ends_seen=True)
     assert pico.memory.turn_choice == "right"
     pico = Pico(situation=corner, mapper=Mapper("right_first"), percept=_percept(walled))
-    a.choose_direction(pico, dead_end_keep_last=False)
+    a.choose_direction(pico, dead_ends_seen=True, dead_end_keep_last=False)
     assert pico.memory.turn_choice == "back"
 
 

@@ -193,7 +193,7 @@ def choose_direction(
     sign_behind_widths: float = 1.2,
     sign_lateral_widths: float = 0.8,
     sign_axis_tolerance_deg: float = 30.0,
-    dead_ends_seen: bool = True,
+    dead_ends_seen: bool = False,
     dead_end_max_depth_m: float = 6.0,
     dead_end_from_m: float = 0.85,
     dead_end_half_width_m: float = 1.0,
@@ -227,7 +227,8 @@ def choose_direction(
     axis and within ``dead_end_wall_margin_m`` of its side wall's line, the far wall near
     enough for a gap of ``dead_end_min_gap_m`` to show, no side wall nearer its axis than
     ``dead_end_min_line_m`` (pico_fsm.behaviour.arms.closed_arm) — is a dead end at once
-    (``Mapper.dead_seen``); with ``dead_end_keep_last`` not the last unexplored one.
+    (``Mapper.dead_seen``); with ``dead_end_keep_last`` not the last unexplored one, and never
+    the one a sign points down (the sign is followed, as before).
     ``deepest_first``: else, of the unexplored openings, the strategy chooses among those that
     read free (along their maze axis) within ``deepest_margin_m`` of the farthest.
     """
@@ -269,7 +270,7 @@ def choose_direction(
             unexplored = mapper.unexplored()
             for side in _closed_sides(
                 pico,
-                [o for o in unexplored if o not in prefer],
+                [o for o in unexplored if o not in prefer and (sign is None or o != sign[0])],
                 max_depth_m=dead_end_max_depth_m,
                 from_m=dead_end_from_m,
                 half_width_m=dead_end_half_width_m,
