@@ -68,6 +68,35 @@ states:
           sign_behind_widths: 1.2
           sign_lateral_widths: 0.8
           sign_axis_tolerance_deg: 30.0
+          # A dead end seen from the crossing is not driven: an unexplored opening whose far
+          # wall reads at most dead_end_max_depth_m away, every beam within ±dead_end_sector_deg
+          # of its axis that ends dead_end_from_m or more along it (past the crossing: half the
+          # widest corridor and a margin) ending within dead_end_half_width_m of the axis and
+          # within dead_end_wall_margin_m of its side wall's line (no gap a corridor could
+          # leave by), the far wall near enough for a gap of dead_end_min_gap_m (the narrowest
+          # corridor) to show behind that line, is recorded a dead end (code 4) at once. A beam
+          # that does not read leaves the opening open; the one a sign points down is followed.
+          # Off by default: on, exploring skips the dead end the README's corridor_left demo and
+          # tests/test_cli_run.py's replay test expect it to drive (their replay is then no
+          # shorter). Seed 0-2, EMC picks 1/4/5/8/9: 1.710/1.990/2.166/2.158/2.069 ->
+          # 1.642/1.973/2.132/2.147/2.058, pick 5 61 -> 62/63 exits, no contacts.
+          dead_ends_seen: false
+          dead_end_max_depth_m: 6.0
+          dead_end_from_m: 0.85
+          dead_end_half_width_m: 1.0
+          dead_end_sector_deg: 45.0
+          dead_end_wall_margin_m: 0.1
+          dead_end_min_gap_m: 0.7
+          dead_end_min_line_m: 0.25
+          # ... but not the last unexplored opening: turned back at a corner by a view, PICO left
+          # the crossing the way it came in and got lost in the corner (EMC pick 10 s825332 s0:
+          # timeout; pick 5 s153218 4.9 -> 8.2): that one is driven, as before.
+          dead_end_keep_last: true
+          # Then, of the unexplored openings, the strategy chooses among those that read free
+          # along their maze axis within deepest_margin_m of the farthest (off: all of them;
+          # on, seed 0 of EMC picks 0-6: mean ratio 1.733 -> 1.742, mixed, pick 3 1.51 -> 1.63).
+          deepest_first: false
+          deepest_margin_m: 0.5
       # For the mapped graph (a replay's shortest way): how far each opening reads free along
       # its maze axis (the nearest beam within ±window_deg). Two crossings the views show a way
       # between — one straight down an opening of the other, within lateral_m of its line, or
