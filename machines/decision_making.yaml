@@ -76,11 +76,9 @@ states:
           # leave by), the far wall near enough for a gap of dead_end_min_gap_m (the narrowest
           # corridor) to show behind that line, is recorded a dead end (code 4) at once. A beam
           # that does not read leaves the opening open; the one a sign points down is followed.
-          # Off by default: on, exploring skips the dead end the README's corridor_left demo and
-          # tests/test_cli_run.py's replay test expect it to drive (their replay is then no
-          # shorter). Seed 0-2, EMC picks 1/4/5/8/9: 1.710/1.990/2.166/2.158/2.069 ->
-          # 1.642/1.973/2.132/2.147/2.058, pick 5 61 -> 62/63 exits, no contacts.
-          dead_ends_seen: false
+          # Seeds 0-2, EMC picks 1/4/5/8/9: mean ratio 1.710/1.990/2.166/2.158/2.069 ->
+          # 1.642/1.973/2.132/2.147/2.058, pick 5 61 -> 62/63 exits, no contacts; grid 1.385 -> 1.292.
+          dead_ends_seen: true
           dead_end_max_depth_m: 6.0
           dead_end_from_m: 0.85
           dead_end_half_width_m: 1.0

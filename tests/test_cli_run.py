@@ -143,7 +143,14 @@ def test_check_finds_a_typo_in_a_machine_file(tmp_path, capsys) -> None:
 
 
 def test_replay_drives_the_stored_solution_without_exploring(tmp_path, capsys) -> None:
-    code, explored = _run_json(capsys, str(CORRIDOR), "--out", str(tmp_path / "explore"))
+    # corridor_left's dead end is seen from its crossing: exploring drives it here only with
+    # dead_ends_seen off, so the replay has one to leave out
+    drive_dead_end = (
+        "decision_making.states.AtCrossing.on_enter.choose_direction.params.dead_ends_seen=false"
+    )
+    code, explored = _run_json(
+        capsys, str(CORRIDOR), "--out", str(tmp_path / "explore"), "--set", drive_dead_end
+    )
     assert code == 0 and any(c["type"] == "dead_end" for c in explored["crossings"])
     code, replayed = _run_json(
         capsys,

@@ -75,8 +75,8 @@ def test_readme_explore_then_replay_runs_in_order(tmp_path: Path, monkeypatch, c
         argv = [str(ROOT / a) if a.startswith("mazes/") else a for a in shlex.split(line)[1:]]
         assert main(argv) == 0, line
     capsys.readouterr()
-    replayed = json.loads((tmp_path / "runs/left-replay/summary.json").read_text())
-    explored = json.loads((tmp_path / "runs/left/summary.json").read_text())
+    replayed = json.loads((tmp_path / "runs/rooms-replay/summary.json").read_text())
+    explored = json.loads((tmp_path / "runs/rooms/summary.json").read_text())
     assert replayed["solved"] and replayed["distance_m"] < explored["distance_m"]
 
 

@@ -193,7 +193,7 @@ def choose_direction(
     sign_behind_widths: float = 1.2,
     sign_lateral_widths: float = 0.8,
     sign_axis_tolerance_deg: float = 30.0,
-    dead_ends_seen: bool = False,
+    dead_ends_seen: bool = True,
     dead_end_max_depth_m: float = 6.0,
     dead_end_from_m: float = 0.85,
     dead_end_half_width_m: float = 1.0,
