@@ -265,3 +265,26 @@ def test_a_room_on_a_straight_passage_of_the_way_is_crossed_straight_to_its_far_
     off = ReplayPlan([], graph=data)
     off.enter_room((0.1, 3.0), heading_rad=0.0)  # heading east: not along the way
     assert off.lost and off.room_target is None
+
+
+def test_a_passage_seen_first_then_driven_is_a_driven_edge() -> None:
+    # The block's seen edge A-B, then driven from B west to A: no longer only seen. A seen
+    # edge near a room is off every way (the room's box), a driven one is not: kept seen, the
+    # corridor beside a room was off the replay's way, and the replay had no way out at all
+    # (EMC pick 11 s467073, 1.38 x: it explored afresh).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: 3.4, N: 2.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 4.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 4.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 2.0), S, [3, 1, 1, 0])
+    g.see(b, {W: 3.4, S: 1.5}, (3.0, 2.0))
+    assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [True]
+    g.leave(W)
+    assert g.arrive((0.0, 2.0), W, [3, 0, 0, 1]) == a
+    assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [False]
+    back = MapGraph.from_dict(g.to_dict())
+    assert [e.seen for e in back.edges if {e.a, e.b} == {a, b}] == [False]

@@ -695,7 +695,11 @@ class MapGraph:
             return  # a passage round into the same crossing is never on a shortest way
         key = _key(a, leaves, b, enters)
         known = self._edges.get(key)
-        if known is None or (known.via_room and not via_room):  # driven without a room: keep
+        # Driven without a room beats one driven through a room, and one only seen: a seen
+        # edge near a room (its box) is off every way, the driven one is not (EMC pick 11
+        # s467073: the corridor beside a room seen first, then driven, kept its seen flag, and
+        # the replay had no way out at all).
+        if known is None or ((known.via_room or known.seen) and not via_room):
             length = passage_length_m(self.nodes[a].xy, self.nodes[b].xy, leaves == enters)
             self._edges[key] = Edge(a, leaves, b, enters, length, via_room)
             if self._view_params is not None:  # a view seen before may meet it
