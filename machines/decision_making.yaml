@@ -258,7 +258,9 @@ transitions:
     dest: AtCrossing
     conditions: [{name: replay_lost, params: &lost {seconds_per_m: 12.0, margin_s: 60.0}}]
     before:  # the reason replay_lost found
-      - {name: replan_or_explore, params: &replan {max_replans: 2, within_m: 0.6, room_within_m: 3.0}}
+      # room_shuts_passage: lost in a room off the way, the passage that led into it is shut
+      - name: replan_or_explore
+        params: &replan {max_replans: 2, within_m: 0.6, room_within_m: 3.0, room_shuts_passage: true}
   - name: LostAtDeadEnd
     source: TurnBack
     dest: TurnBack

@@ -186,3 +186,56 @@ def test_a_crossing_without_the_way_s_opening_is_planned_round_and_the_budget_is
     assert replay_lost(pico)
     replan_or_explore(pico, max_replans=1)
     assert isinstance(pico.mapper, Mapper)
+
+
+def _room_then_square_loop() -> MapGraph:
+    # The square loop with the start in a room: PICO spawns at (0, -0.5), follows the room's
+    # wall to its mouth at (0, 0.5) and leaves it north to node 1.
+    g = MapGraph((0.0, -0.5), start_heading=1)
+    g.enter_room((0.0, -0.5), 1, start=True)
+    for y in (-0.25, 0.0, 0.25, 0.5):
+        g.trace((0.0, y))
+    g.leave_room((0.0, 0.5), 1)
+    loop = _square_loop()
+    for code, xy, heading, leave in [
+        ([3, 1, 1, 0], (0.0, 2.0), 1, 0),
+        ([3, 0, 0, 1], (3.0, 2.0), 0, 1),
+        ([3, 1, 1, 0], (2.0, 4.0), 2, 2),
+        ([3, 0, 0, 1], (0.0, 4.0), 2, 3),
+        ([3, 0, 1, 1], (0.0, 2.0), 3, 1),
+        ([3, 1, 0, 0], (0.0, 4.0), 1, 0),
+        ([3, 0, 0, 1], (2.0, 4.0), 0, 1),
+    ]:
+        g.arrive(xy, heading, code)
+        g.leave(leave)
+    g.exit_at((2.0, 5.0))
+    assert len(g.nodes) == len(loop.nodes) + 1  # the room's mouth besides
+    return g
+
+
+@pytest.mark.parametrize("shut", [True, False])
+def test_a_room_met_on_a_passage_of_the_way_shuts_that_passage_for_the_new_way(shut: bool) -> None:
+    # On the way's passage north from node 1 PICO comes into a room the way does not cross
+    # (the passage runs through it), heading east there. Planned again from the room's mouth
+    # with that passage open, the way is the rest of the one that got lost (refused: explored
+    # afresh from the room, EMC pick 1 s502258 s0, 1.78 x); shut, it goes round by node 4.
+    plan = ReplayPlan([], graph=_room_then_square_loop().to_dict())
+    assert plan.way is not None
+    graph = plan.graph
+    assert graph is not None
+    nodes = [graph.nodes[h.node].xy for h in plan.way.hops]
+    assert nodes[1:] == [(0.0, 0.5), (0.0, 2.0), (0.0, 4.0), (2.0, 4.0)]
+    plan.leave_room((0.0, 0.5), heading_rad=math.pi / 2)
+    plan.arrive([3, 1, 1, 0], (0.0, 2.0), heading_rad=math.pi / 2)
+    assert plan.choose() == "ahead"
+    plan.enter_room((0.3, 3.0), heading_rad=0.0)  # turned east in it: not straight on across
+    assert plan.lost_at == "room"
+    pico = _pico_at(plan, 0.3, 3.0, 0.0)
+    assert replay_lost(pico)
+    replan_or_explore(pico, room_shuts_passage=shut)
+    if not shut:
+        assert isinstance(pico.mapper, Mapper)  # the same way again: refused
+        return
+    assert pico.mapper is plan and not plan.lost and plan.replans == 1
+    round_by_4 = [(0.0, 0.5), (0.0, 2.0), (3.0, 2.0), (2.0, 4.0)]
+    assert [graph.nodes[h.node].xy for h in plan.way.hops] == round_by_4

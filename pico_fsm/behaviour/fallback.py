@@ -66,12 +66,17 @@ def explore_instead(pico: Pico) -> None:
 
 @library.action("replan_or_explore")
 def replan_or_explore(
-    pico: Pico, max_replans: int = 2, within_m: float = 0.6, room_within_m: float = 3.0
+    pico: Pico,
+    max_replans: int = 2,
+    within_m: float = 0.6,
+    room_within_m: float = 3.0,
+    room_shuts_passage: bool = True,
 ) -> None:
     """The replay is lost (what ``replay_lost`` found this tick): plan the way again over the
     mapped graph from where PICO is (``ReplayPlan.replan``: at a crossing from its node, at a
     dead end from the node its passage left, both within ``within_m``; in a room from its node
-    nearest PICO, within ``room_within_m``; what was found shut avoided), at most
+    nearest PICO, within ``room_within_m``, and with ``room_shuts_passage`` the corridor
+    passage that led into the room avoided; what was found shut avoided), at most
     ``max_replans`` times a run; else (no such node, no way out from there, or overdue on the
     way) explore from here (``explore_instead``). Before, every lost replay explored with a
     Mapper that knew nothing of the map (EMC pick 9 s901741 s2: lost at a dead end at 77 s, it
@@ -82,7 +87,8 @@ def replan_or_explore(
         return
     if pico.percept is not None and plan.replans < max_replans:
         pose = pico.percept.odometry
-        if plan.replan((pose.x, pose.y), pose.yaw, within_m, room_within_m, pico.t):
+        xy = (pose.x, pose.y)
+        if plan.replan(xy, pose.yaw, within_m, room_within_m, pico.t, room_shuts_passage):
             log.info("t=%.3f replay lost (%s): planned again from here", pico.t, why)
             return
     explore_instead(pico)

@@ -197,15 +197,23 @@ class ReplayPlan:
         self.steps = [p.step for p in self._by_position]
 
     def replan(
-        self, xy: XY, heading_rad: float, within_m: float, room_within_m: float, t: float
+        self,
+        xy: XY,
+        heading_rad: float,
+        within_m: float,
+        room_within_m: float,
+        t: float,
+        room_shuts_passage: bool = False,
     ) -> bool:
         """Lost (``lost_at``), plan the way again over the mapped graph from where PICO is, at
         ``xy`` heading ``heading_rad`` (simulated time ``t``): from the crossing's node (its
         headings the laser does not show open now are shut), the node the dead end's passage
         left (that passage is shut), both at most ``within_m`` away (off the passage's line), or
         in a room from its node nearest PICO, at most ``room_within_m`` away (to the way's mouth
-        at once). False (the plan stays lost): no such node, or no way out from it that avoids
-        what was found shut."""
+        at once; ``room_shuts_passage``: the way's corridor passage PICO was on when it came
+        into the room is shut — it leads through that room, not as exploring recorded it).
+        False (the plan stays lost): no such node, or no way out from it that avoids what was
+        found shut."""
         if self.graph is None or not self._lost:
             return False
         g, heading, at = self.graph, heading_index(heading_rad), self.lost_at
@@ -223,6 +231,14 @@ class ReplayPlan:
                 arrives = (heading + 2) % 4
         else:
             node, arrives = g.nearest_node(xy, room_within_m, room=True), None
+            # The corridor passage of the way PICO was driving led into a room off the way:
+            # that passage runs through the room (exploring drove it round the room, or its
+            # ends' positions are off). Planned again with it open, the way was the rest of the
+            # one that got lost, refused, and the replay explored afresh from the room (EMC
+            # pick 1 s502258 s0: 1.78 x; 1.56 with it shut).
+            on = self._passage_on()
+            if room_shuts_passage and on is not None:
+                self.blocked.add(on)
         way = None if node is None else g.shortest_way(node, arrives, frozenset(self.blocked))
         if way is None:
             log.debug("replay: no way out from %s avoiding %s", _fmt(xy), sorted(self.blocked))
@@ -255,6 +271,17 @@ class ReplayPlan:
                 self._room_target = RoomTarget((xy, mouth), None, hop.leaves, order=0)
         log.debug("replay: planned again from node %d at %s, %.1f m", node, _fmt(xy), way.length_m)
         return True
+
+    def _passage_on(self) -> tuple[int, int] | None:
+        # (node, heading left by) of the way's corridor passage being driven: from the last hop
+        # driven, reached by a corridor (None: none yet, or a room's crossing to or from it —
+        # its mouth's corridor, not a passage between two crossings).
+        if self.way is None or not 0 <= self._progress < len(self.way.hops):
+            return None
+        hop = self.way.hops[self._progress]
+        if ACROSS in (hop.leaves, hop.enters) or self._progress == 0:
+            return None
+        return hop.node, hop.leaves
 
     def _behind(self, xy: XY, heading: int, within_m: float) -> int | None:
         # The placed node nearest behind ``xy`` on the line of ``heading`` (at most
