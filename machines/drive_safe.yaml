@@ -482,7 +482,9 @@ transitions:
     source: ToMouth
     dest: Room
     conditions:
-      - {name: crossing_overdue, params: {seconds: 60.0, max_safety: 4, seconds_per_m: 6.0}}
+      # restart_on_cut: a cut across to a later room or crossing of the way restarts the clock
+      - name: crossing_overdue
+        params: {seconds: 60.0, max_safety: 4, seconds_per_m: 6.0, restart_on_cut: true}
     before: [leave_room, forget_room_track]
   # Signs in rooms (the states above). Looking round once per place (min_apart_m from the
   # last look), with the camera on; a sign in view in the room, or while looking, decides.

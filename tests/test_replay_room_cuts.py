@@ -340,3 +340,26 @@ def test_a_room_left_for_back_off_does_not_keep_the_next_room_from_being_due() -
     plan.take_turn(1)
     assert plan.room_due((3.2, -0.5), 0.5 * math.pi, 0.2, 1.2, 0.5, 45.0, 0.3) == 1
     assert plan.room_ahead()[0][:2] == (1, 1)
+
+
+def test_a_cut_across_to_a_later_room_restarts_the_shortcut_s_clock() -> None:
+    # Crossing the start room from t = 0, cut across to room 1's track at 37 s: a new crossing.
+    # Counted from 0, ShortcutFailed gave up at 60 s with PICO 1.6 m from the later room's
+    # point, and the replay, lost, explored (EMC pick 8 s987276 s0: 1.27 x; 0.87 restarted).
+    def crossing(restart: bool) -> list[bool]:
+        plan = ReplayPlan([], graph=two_rooms_graph())
+        plan.cross_room(0)
+        pico = Pico(percept=open_percept(Pose(0.0, 0.0, 0.8)), mapper=plan)
+        start_shortcut(pico)
+        overdue = [crossing_overdue(pico, seconds=60.0, restart_on_cut=restart)]
+        ranges = np.full(ANGLES.size, 10.0)
+        pico.percept = Percept(37.0, Extrema((), ()), ranges, ANGLES, Pose(0.0, 0.0, 0.8))
+        drive_to_mouth(pico, later_look_m=6.0)  # the cut
+        assert plan.room_target is not None and plan.room_target.xy == (1.0, 3.0)
+        for t in (37.0, 61.0, 98.0):
+            pico.percept = Percept(t, Extrema((), ()), ranges, ANGLES, Pose(0.5, 1.0, 0.8))
+            overdue.append(crossing_overdue(pico, seconds=60.0, restart_on_cut=restart))
+        return overdue
+
+    assert crossing(restart=True) == [False, False, False, True]
+    assert crossing(restart=False) == [False, False, True, True]

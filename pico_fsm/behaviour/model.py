@@ -59,6 +59,7 @@ class Memory:
     # Safety interrupting ToMouth does not restart ShortcutFailed's clock.
     shortcut_since_t: float | None = None
     shortcut_safety: int = 0  # ... and how often Safety has interrupted it since
+    shortcut_order: int | None = None  # ... and the hop of the way it leaves the room at
     # Why the replay's plan could no longer be followed, once it could not (``explore_instead``:
     # an exploring Mapper took its place); "" while replaying on plan, or exploring.
     replay_lost: str = ""

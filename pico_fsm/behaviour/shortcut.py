@@ -361,6 +361,7 @@ def start_shortcut(pico: Pico) -> None:
     here, through any Safety or Blind on the way, and Safety's interruptions from none)."""
     pico.memory.shortcut_since_t = pico.t
     pico.memory.shortcut_safety = 0
+    pico.memory.shortcut_order = None
 
 
 @library.action("count_shortcut_safety")
@@ -382,18 +383,32 @@ def bend_mouth(pico: Pico, within_m: float = 0.5, slack_m: float = 0.5) -> None:
 
 @library.condition("crossing_overdue")
 def crossing_overdue(
-    pico: Pico, seconds: float = 60.0, max_safety: int = 4, seconds_per_m: float = 6.0
+    pico: Pico,
+    seconds: float = 60.0,
+    max_safety: int = 4,
+    seconds_per_m: float = 6.0,
+    restart_on_cut: bool = True,
 ) -> bool:
     """Crossing the room (since ``start_shortcut``, else since ToMouth was entered) has taken
     longer than ``seconds`` — or than ``seconds_per_m`` per metre of the track to the mouth,
     where that is longer (ToMouth drives 0.25 m/s) —, or Safety has interrupted it
     ``max_safety`` times (0: no limit): Safety's returns to ToMouth do not restart the clock,
     so a shortcut that keeps meeting a wall still gives up — and without waiting out the clock,
-    backing off again and again."""
+    backing off again and again. With ``restart_on_cut`` a cut across to a later room or
+    crossing of the way (the target's hop moved on) restarts the clock: a new crossing."""
     if max_safety > 0 and pico.memory.shortcut_safety >= max_safety:
         return True
     limit = seconds
     target = pico.mapper.room_target if pico.mapper is not None else None
+    if target is not None:
+        # Cut across from the start room to a later room's point at 37 s, ToMouth was 1.6 m
+        # from it at 60 s when ShortcutFailed gave up, and the replay, lost, explored (EMC
+        # pick 8 s987276 s0: 1.27 x).
+        known = pico.memory.shortcut_order
+        if known is None or (restart_on_cut and target.order > known):
+            if known is not None:
+                pico.memory.shortcut_since_t = pico.t
+            pico.memory.shortcut_order = target.order
     if target is not None and len(target.track) > 1:
         # a track round the walls of a room that hide its mouth (no corner to cut): 17 m took
         # ToMouth 60 s, 0.35 m short of the mouth, and the replay, lost, explored (EMC pick 1
