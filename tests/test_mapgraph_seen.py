@@ -288,3 +288,24 @@ def test_a_passage_seen_first_then_driven_is_a_driven_edge() -> None:
     assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [False]
     back = MapGraph.from_dict(g.to_dict())
     assert [e.seen for e in back.edges if {e.a, e.b} == {a, b}] == [False]
+
+
+def test_a_crossing_beside_a_sparse_stretch_of_a_room_s_track_is_linked_along_it() -> None:
+    # A T at (0.1, 2.4) (west, north and south open), then a room entered at a mouth 0.4 m
+    # south of it, heading north; its track has no point between (0, 2) and (0, 3.9) (PICO was
+    # in another state there) and ends where PICO got out, at (0, 4.5). The T lies 0.1 m off
+    # the track's segment: passages from both ends to it. Before, only the track's points were
+    # measured to — the nearest, the mouth, 0.4 m away, too near an end — and the replay drove
+    # past the T to a corner and back through it (EMC pick 13 s853060: 1.32 x; 1.06).
+    g = MapGraph(start_heading=N)
+    t = g.arrive((0.1, 2.4), W, [3, 1, 0, 1])
+    g.leave(S)
+    g.enter_room((0.0, 2.0), N)
+    for xy in ((0.0, 2.0), (0.0, 3.9), (0.0, 4.15)):
+        g.trace(xy)
+    g.exit_at((0.0, 4.5), heading=N)
+    ends = {frozenset({p.a, p.b}): p.length_m for p in g.passages.values()}
+    mouth, out = (n for n, node in enumerate(g.nodes) if node.room is not None)
+    assert ends[frozenset({mouth, out})] == pytest.approx(2.5)
+    assert ends[frozenset({t, out})] == pytest.approx(2.1 + 0.1, abs=0.01)
+    assert ends[frozenset({t, mouth})] == pytest.approx(0.4 + 0.1, abs=0.01)

@@ -862,23 +862,35 @@ class MapGraph:
         return changed
 
     def _track_link(self, passage: RoomPassage, node: int) -> None:
-        # A crossing within tolerance of a room passage's track, away from both its ends,
-        # was passed on it (a room's edge PICO followed through a crossing): passages from
-        # both ends to it, along the track.
+        # A crossing within tolerance of a room passage's track, farther along it from both
+        # its ends than it is off it, was passed on it (a room's edge PICO followed through a
+        # crossing): passages from both ends to it, along the track. (Farther than tolerance
+        # from both ends, a T 0.43 m on from a mouth was not linked, and the replay drove on
+        # past the T to a corner and back through it: EMC pick 13 s853060, 1.32 x.)
         n = self.nodes[node]
         if not self._crossing(node) or node in (passage.a, passage.b) or n.xy is None:
             return
-        track = passage.track
+        track, xy = passage.track, n.xy
+        if len(track) < 2:
+            return
         gaps = [math.dist(p, q) for p, q in zip(track, track[1:], strict=False)]
-        k = min(range(len(track)), key=lambda i: math.dist(track[i], n.xy))  # type: ignore[arg-type]
-        near, before = math.dist(track[k], n.xy), sum(gaps[:k])
-        after = sum(gaps[k:])
+        # the nearest point of the track's polyline (its points lie up to 1.5 m apart where
+        # PICO was in another state on the way)
+        near, k, before = math.inf, 0, 0.0
+        for i, (p, q) in enumerate(zip(track, track[1:], strict=False)):
+            dx, dy = q[0] - p[0], q[1] - p[1]
+            dot = (xy[0] - p[0]) * dx + (xy[1] - p[1]) * dy
+            t = 0.0 if gaps[i] == 0.0 else min(1.0, max(0.0, dot / gaps[i] ** 2))
+            d = math.dist((p[0] + t * dx, p[1] + t * dy), xy)
+            if d < near:
+                near, k, before = d, i, sum(gaps[:i]) + t * gaps[i]
+        after = sum(gaps) - before
         tol = self._tolerance_m
-        if near > tol or before < tol or after < tol:
+        if near > tol or before < near or after < near:
             return
         for end, points, length in (
-            (passage.a, (*track[: k + 1], n.xy), before + near),
-            (passage.b, (*reversed(track[k:]), n.xy), after + near),
+            (passage.a, (*track[: k + 1], xy), before + near),
+            (passage.b, (*reversed(track[k + 1 :]), xy), after + near),
         ):
             key = frozenset({end, node})
             known = self.passages.get(key)
