@@ -309,3 +309,58 @@ def test_a_crossing_beside_a_sparse_stretch_of_a_room_s_track_is_linked_along_it
     assert ends[frozenset({mouth, out})] == pytest.approx(2.5)
     assert ends[frozenset({t, out})] == pytest.approx(2.1 + 0.1, abs=0.01)
     assert ends[frozenset({t, mouth})] == pytest.approx(0.4 + 0.1, abs=0.01)
+
+
+def test_a_passage_driven_straight_through_a_corner_only_seen_passes_it() -> None:
+    # As above, the views of A (0, 2) east and B (3, 4) south meet at a corner (3, 2); then
+    # exploring drives from B south straight through it to C (3, 0). The passage passes the
+    # corner, and the corner's view west leads on from it: A to C is 3 + 2 m, not round by B.
+    # Before, B-C stayed one edge and the corner had no way on (EMC pick 13 s776686: 1.22 x).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: 3.4, N: 4.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 6.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 6.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 4.0), S, [3, 0, 1, 1])
+    g.see(b, {S: 2.3}, (3.0, 4.0))
+    (corner,) = [i for i, n in enumerate(g.nodes) if n.only_seen]
+    g.leave(S)
+    c = g.arrive((3.0, 0.0), S, [3, 1, 0, 0])
+    ends = {frozenset({e.a, e.b}): e for e in g.edges}
+    assert frozenset({b, c}) not in ends
+    assert ends[frozenset({b, corner})].length_m == pytest.approx(2.0)
+    assert not ends[frozenset({corner, c})].seen
+    assert ends[frozenset({corner, c})].length_m == pytest.approx(2.0)
+    assert {N, S} <= g.nodes[corner].open
+
+
+def test_a_seen_edge_beside_a_room_away_from_its_track_is_a_way() -> None:
+    # The start room's track runs east along y = 0 and north along x = 4 to a mouth at (4, 3):
+    # its box takes in the corridor at y = 2 between crossings at (1, 2) and (3, 2), which
+    # exploring only saw; 1 m from the track, that corridor is no passage through the room.
+    # A seen edge crossing the track (through the room's mouth) still is.
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [E], "start": True, "room": 0},
+            {"xy": [4.0, 3.0], "open": [N], "room": 0, "out": N},
+            {"xy": [1.0, 2.0], "open": [E, W]},
+            {"xy": [3.0, 2.0], "open": [E, W]},
+            {"xy": [5.0, 2.0], "open": [W]},
+        ],
+        "edges": [
+            {"from": 2, "leaves": E, "to": 3, "enters": E, "length_m": 2.0, "seen": True},
+            {"from": 3, "leaves": E, "to": 4, "enters": E, "length_m": 2.0, "seen": True},
+        ],
+        "room_passages": [
+            {"from": 0, "to": 1, "length_m": 7.0, "track": [[0.0, 0.0], [4.0, 0.0], [4.0, 3.0]]}
+        ],
+        "start_leaves": E,
+        "exit": {"from": 1, "leaves": N, "length_m": 0.5, "xy": [4.0, 3.5]},
+    }
+    links = MapGraph.from_dict(data)._links()
+    off = {(a, b): o for a, ls in links.items() for _, b, _, _, o in ls}
+    assert off[(2, 3)] is False  # beside the room: a way
+    assert off[(3, 4)] is True  # across the room's track at x = 4: through it
