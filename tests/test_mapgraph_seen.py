@@ -265,3 +265,102 @@ def test_a_room_on_a_straight_passage_of_the_way_is_crossed_straight_to_its_far_
     off = ReplayPlan([], graph=data)
     off.enter_room((0.1, 3.0), heading_rad=0.0)  # heading east: not along the way
     assert off.lost and off.room_target is None
+
+
+def test_a_passage_seen_first_then_driven_is_a_driven_edge() -> None:
+    # The block's seen edge A-B, then driven from B west to A: no longer only seen. A seen
+    # edge near a room is off every way (the room's box), a driven one is not: kept seen, the
+    # corridor beside a room was off the replay's way, and the replay had no way out at all
+    # (EMC pick 11 s467073, 1.38 x: it explored afresh).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: 3.4, N: 2.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 4.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 4.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 2.0), S, [3, 1, 1, 0])
+    g.see(b, {W: 3.4, S: 1.5}, (3.0, 2.0))
+    assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [True]
+    g.leave(W)
+    assert g.arrive((0.0, 2.0), W, [3, 0, 0, 1]) == a
+    assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [False]
+    back = MapGraph.from_dict(g.to_dict())
+    assert [e.seen for e in back.edges if {e.a, e.b} == {a, b}] == [False]
+
+
+def test_a_crossing_beside_a_sparse_stretch_of_a_room_s_track_is_linked_along_it() -> None:
+    # A T at (0.1, 2.4) (west, north and south open), then a room entered at a mouth 0.4 m
+    # south of it, heading north; its track has no point between (0, 2) and (0, 3.9) (PICO was
+    # in another state there) and ends where PICO got out, at (0, 4.5). The T lies 0.1 m off
+    # the track's segment: passages from both ends to it. Before, only the track's points were
+    # measured to — the nearest, the mouth, 0.4 m away, too near an end — and the replay drove
+    # past the T to a corner and back through it (EMC pick 13 s853060: 1.32 x; 1.06).
+    g = MapGraph(start_heading=N)
+    t = g.arrive((0.1, 2.4), W, [3, 1, 0, 1])
+    g.leave(S)
+    g.enter_room((0.0, 2.0), N)
+    for xy in ((0.0, 2.0), (0.0, 3.9), (0.0, 4.15)):
+        g.trace(xy)
+    g.exit_at((0.0, 4.5), heading=N)
+    ends = {frozenset({p.a, p.b}): p.length_m for p in g.passages.values()}
+    mouth, out = (n for n, node in enumerate(g.nodes) if node.room is not None)
+    assert ends[frozenset({mouth, out})] == pytest.approx(2.5)
+    assert ends[frozenset({t, out})] == pytest.approx(2.1 + 0.1, abs=0.01)
+    assert ends[frozenset({t, mouth})] == pytest.approx(0.4 + 0.1, abs=0.01)
+
+
+def test_a_passage_driven_straight_through_a_corner_only_seen_passes_it() -> None:
+    # As above, the views of A (0, 2) east and B (3, 4) south meet at a corner (3, 2); then
+    # exploring drives from B south straight through it to C (3, 0). The passage passes the
+    # corner, and the corner's view west leads on from it: A to C is 3 + 2 m, not round by B.
+    # Before, B-C stayed one edge and the corner had no way on (EMC pick 13 s776686: 1.22 x).
+    g = MapGraph(start_heading=N)
+    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
+    g.see(a, {E: 3.4, N: 4.3}, (0.0, 2.0))
+    g.leave(N)
+    g.arrive((0.0, 6.0), N, [3, 1, 0, 0])
+    g.leave(E)
+    g.arrive((3.0, 6.0), E, [3, 1, 0, 0])
+    g.leave(S)
+    b = g.arrive((3.0, 4.0), S, [3, 0, 1, 1])
+    g.see(b, {S: 2.3}, (3.0, 4.0))
+    (corner,) = [i for i, n in enumerate(g.nodes) if n.only_seen]
+    g.leave(S)
+    c = g.arrive((3.0, 0.0), S, [3, 1, 0, 0])
+    ends = {frozenset({e.a, e.b}): e for e in g.edges}
+    assert frozenset({b, c}) not in ends
+    assert ends[frozenset({b, corner})].length_m == pytest.approx(2.0)
+    assert not ends[frozenset({corner, c})].seen
+    assert ends[frozenset({corner, c})].length_m == pytest.approx(2.0)
+    assert {N, S} <= g.nodes[corner].open
+
+
+def test_a_seen_edge_beside_a_room_away_from_its_track_is_a_way() -> None:
+    # The start room's track runs east along y = 0 and north along x = 4 to a mouth at (4, 3):
+    # its box takes in the corridor at y = 2 between crossings at (1, 2) and (3, 2), which
+    # exploring only saw; 1 m from the track, that corridor is no passage through the room.
+    # A seen edge crossing the track (through the room's mouth) still is.
+    data = {
+        "nodes": [
+            {"xy": [0.0, 0.0], "open": [E], "start": True, "room": 0},
+            {"xy": [4.0, 3.0], "open": [N], "room": 0, "out": N},
+            {"xy": [1.0, 2.0], "open": [E, W]},
+            {"xy": [3.0, 2.0], "open": [E, W]},
+            {"xy": [5.0, 2.0], "open": [W]},
+        ],
+        "edges": [
+            {"from": 2, "leaves": E, "to": 3, "enters": E, "length_m": 2.0, "seen": True},
+            {"from": 3, "leaves": E, "to": 4, "enters": E, "length_m": 2.0, "seen": True},
+        ],
+        "room_passages": [
+            {"from": 0, "to": 1, "length_m": 7.0, "track": [[0.0, 0.0], [4.0, 0.0], [4.0, 3.0]]}
+        ],
+        "start_leaves": E,
+        "exit": {"from": 1, "leaves": N, "length_m": 0.5, "xy": [4.0, 3.5]},
+    }
+    links = MapGraph.from_dict(data)._links()
+    off = {(a, b): o for a, ls in links.items() for _, b, _, _, o in ls}
+    assert off[(2, 3)] is False  # beside the room: a way
+    assert off[(3, 4)] is True  # across the room's track at x = 4: through it
