@@ -702,37 +702,11 @@ class MapGraph:
         if known is None or ((known.via_room or known.seen) and not via_room):
             length = passage_length_m(self.nodes[a].xy, self.nodes[b].xy, leaves == enters)
             self._edges[key] = Edge(a, leaves, b, enters, length, via_room)
-            if leaves == enters and not via_room:
-                self._through_corner(key)
             if self._view_params is not None:  # a view seen before may meet it
                 for i, n in enumerate(list(self.nodes)):
                     for d in list(n.seen):
                         if key in self._edges:
                             self._view_meets_edge(i, d, self._edges[key])
-
-    def _through_corner(self, key: frozenset[tuple[int, int]]) -> None:
-        # A straight passage driven through a corner two views met at (a node only seen,
-        # within the views' lateral_m of its line, between its ends): it passes that node, a
-        # crossing it drove through uncounted, and the corner's views lead on from it. Before,
-        # the corner had no way on, and the replay went round a loop instead of down the
-        # passage from it (EMC pick 13 s776686: 1.22 x).
-        e = self._edges[key]
-        xa, xb = self.nodes[e.a].xy, self.nodes[e.b].xy
-        if xa is None or xb is None or self._view_params is None:
-            return
-        lateral_m, h = self._view_params[0], e.leaves
-        for c, n in enumerate(self.nodes):
-            if not n.only_seen or n.xy is None or c in (e.a, e.b):
-                continue
-            rel = (n.xy[0] - xa[0], n.xy[1] - xa[1])
-            along, across = _along(rel, h), _along(rel, h + 1)
-            if not (lateral_m < along < e.length_m - lateral_m and abs(across) <= lateral_m):
-                continue
-            del self._edges[key]
-            n.open |= {h, _opposite(h)}
-            self._edges[_key(e.a, h, c, h)] = Edge(e.a, h, c, h, along)
-            self._edges[_key(c, h, e.b, h)] = Edge(c, h, e.b, h, e.length_m - along)
-            return
 
     def _view_meets_edge(self, a: int, d: int, e: Edge) -> None:
         # A's view along d meets the middle of a straight passage driven across it: the
@@ -781,10 +755,10 @@ class MapGraph:
     def _links(self) -> dict[int, list[tuple[int, int, int, float, bool]]]:
         # node -> (heading left by, other node, heading arrived with, length, via a room)
         links: dict[int, list[tuple[int, int, int, float, bool]]] = {}
-        rooms = self._room_tracks()
+        rooms = self._room_boxes()
         for e in self._edges.values():
             # a seen edge through a room (known by now) is no corridor a replay can drive
-            off = e.via_room or (e.seen and self._near_room_track(e, rooms))
+            off = e.via_room or (e.seen and self._through_room(e, rooms))
             links.setdefault(e.a, []).append((e.leaves, e.b, e.enters, e.length_m, off))
             links.setdefault(e.b, []).append(
                 (_opposite(e.enters), e.a, _opposite(e.leaves), e.length_m, off)
@@ -794,32 +768,36 @@ class MapGraph:
             links.setdefault(r.b, []).append((ACROSS, r.a, ACROSS, r.length_m, False))
         return links
 
-    def _room_tracks(self, step_m: float = 0.1) -> np.ndarray:
-        # Every room passage's track and the rooms' nodes, points at most ``step_m`` apart.
-        points: list[XY] = [n.xy for n in self.nodes if n.room is not None and n.xy is not None]
+    def _room_boxes(self, pad_m: float = ROOM_PAD_M) -> list[tuple[float, float, float, float]]:
+        # Per room: the box round its nodes and the tracks driven in it, ``pad_m`` wider.
+        points: dict[int, list[XY]] = {}
+        for n in self.nodes:
+            if n.room is not None and n.xy is not None:
+                points.setdefault(n.room, []).append(n.xy)
         for r in self.passages.values():
-            for p, q in zip(r.track, r.track[1:], strict=False):
-                k = max(1, math.ceil(math.dist(p, q) / step_m))
-                points.extend(
-                    (p[0] + (q[0] - p[0]) * i / k, p[1] + (q[1] - p[1]) * i / k) for i in range(k)
-                )
-            points.extend(r.track[-1:])
-        return np.array(points, dtype=float).reshape(-1, 2)
+            room = (
+                self.nodes[r.a].room if self.nodes[r.a].room is not None else self.nodes[r.b].room
+            )
+            if room is not None:
+                points.setdefault(room, []).extend(r.track)
+        return [
+            (
+                min(x for x, _ in pts) - pad_m,
+                min(y for _, y in pts) - pad_m,
+                max(x for x, _ in pts) + pad_m,
+                max(y for _, y in pts) + pad_m,
+            )
+            for pts in points.values()
+        ]
 
-    def _near_room_track(self, e: Edge, tracks: np.ndarray, pad_m: float = ROOM_PAD_M) -> bool:
-        # A seen edge within ``pad_m`` of where PICO drove in a room (or of a room's node)
-        # passes through the room: the track runs along its walls and across its mouths. The
-        # box round a room's nodes and tracks took in corridors beside it (a room's track
-        # round through corridors reached 12 m), and the seen edge along a corridor beside the
-        # start room was off the way (EMC pick 13 s776686: round a loop, 1.22 x).
+    def _through_room(self, e: Edge, boxes: list[tuple[float, float, float, float]]) -> bool:
         a, b = self.nodes[e.a].xy, self.nodes[e.b].xy
-        if a is None or b is None or not len(tracks):
+        if a is None or b is None:
             return False
-        ab = np.array(b) - np.array(a)
-        rel = tracks - np.array(a)
-        t = np.clip(rel @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0)
-        gap = np.hypot(*(rel - t[:, None] * ab).T)
-        return bool((gap <= pad_m).any())
+        lo_x, hi_x, lo_y, hi_y = min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])
+        return any(
+            lo_x <= x1 and x0 <= hi_x and lo_y <= y1 and y0 <= hi_y for x0, y0, x1, y1 in boxes
+        )
 
     def _end_passage(self, node: int, xy: XY) -> None:
         # Out of the room at ``node``: what was driven since entering is a passage (the shorter
