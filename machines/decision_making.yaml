@@ -86,6 +86,16 @@ states:
           dead_end_wall_margin_m: 0.1
           dead_end_min_gap_m: 0.7
           dead_end_min_line_m: 0.25
+          # The far wall is the nearest reading within ±dead_end_axis_window_deg of the axis; a
+          # beam more than dead_end_beyond_m past it is a gap; the side walls' lines are read
+          # from beams ending dead_end_corner_m or more short of it; up to
+          # dead_end_view_slack_deg of the sector may lie out of view, and the outermost
+          # dead_end_edge_deg of the view (the body blocks them) are left out.
+          dead_end_axis_window_deg: 2.0
+          dead_end_beyond_m: 0.3
+          dead_end_corner_m: 0.2
+          dead_end_view_slack_deg: 15.0
+          dead_end_edge_deg: 6.0
           # ... but not the last unexplored opening: turned back at a corner by a view, PICO left
           # the crossing the way it came in and got lost in the corner (EMC pick 10 s825332 s0:
           # timeout; pick 5 s153218 4.9 -> 8.2): that one is driven, as before.
@@ -95,6 +105,7 @@ states:
           # on, seed 0 of EMC picks 0-6: mean ratio 1.733 -> 1.742, mixed, pick 3 1.51 -> 1.63).
           deepest_first: false
           deepest_margin_m: 0.5
+          deepest_window_deg: 2.0  # an opening's reading: the nearest within ± this of its axis
       # For the mapped graph (a replay's shortest way): how far each opening reads free along
       # its maze axis (the nearest beam within ±window_deg). Two crossings the views show a way
       # between — one straight down an opening of the other, within lateral_m of its line, or

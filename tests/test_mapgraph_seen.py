@@ -24,9 +24,9 @@ def _hops(g: MapGraph) -> list[tuple[tuple[float, float] | None, int]]:
     return [(g.nodes[h.node].xy, h.leaves) for h in way.hops[1:]]
 
 
-def _round_the_block(east_view_m: float, west_view_m: float) -> MapGraph:
+def _block_to_b(east_view_m: float, west_view_m: float) -> tuple[MapGraph, int, int]:
     # A (0, 2) opens east and north; exploring goes north round a block, C (0, 4), D (3, 4), to
-    # B (3, 2), which opens west (towards A) and south (the exit).
+    # B (3, 2), which opens west (towards A) and south, and has just recorded B's views.
     g = MapGraph(start_heading=N)
     a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
     g.see(a, {E: east_view_m, N: 2.3}, (0.0, 2.0))
@@ -37,6 +37,12 @@ def _round_the_block(east_view_m: float, west_view_m: float) -> MapGraph:
     g.leave(S)
     b = g.arrive((3.0, 2.0), S, [3, 1, 1, 0])
     g.see(b, {W: west_view_m, S: 1.5}, (3.0, 2.0))
+    return g, a, b
+
+
+def _round_the_block(east_view_m: float, west_view_m: float) -> MapGraph:
+    # ... and leaves B south, to the exit.
+    g, _, _ = _block_to_b(east_view_m, west_view_m)
     g.leave(S)
     g.exit_at((3.0, 0.0))
     return g
@@ -272,16 +278,7 @@ def test_a_passage_seen_first_then_driven_is_a_driven_edge() -> None:
     # edge near a room is off every way (the room's box), a driven one is not: kept seen, the
     # corridor beside a room was off the replay's way, and the replay had no way out at all
     # (EMC pick 11 s467073, 1.38 x: it explored afresh).
-    g = MapGraph(start_heading=N)
-    a = g.arrive((0.0, 2.0), N, [3, 1, 1, 0])
-    g.see(a, {E: 3.4, N: 2.3}, (0.0, 2.0))
-    g.leave(N)
-    g.arrive((0.0, 4.0), N, [3, 1, 0, 0])
-    g.leave(E)
-    g.arrive((3.0, 4.0), E, [3, 1, 0, 0])
-    g.leave(S)
-    b = g.arrive((3.0, 2.0), S, [3, 1, 1, 0])
-    g.see(b, {W: 3.4, S: 1.5}, (3.0, 2.0))
+    g, a, b = _block_to_b(east_view_m=3.4, west_view_m=3.4)
     assert [e.seen for e in g.edges if {e.a, e.b} == {a, b}] == [True]
     g.leave(W)
     assert g.arrive((0.0, 2.0), W, [3, 0, 0, 1]) == a

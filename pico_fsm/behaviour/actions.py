@@ -163,8 +163,9 @@ def _closed_sides(pico: Pico, sides: list[str], **params: float) -> list[str]:
     ]
 
 
-def _deepest(pico: Pico, sides: list[str], margin_m: float) -> list[str]:
-    """Of ``sides``, those whose maze axis reads free within ``margin_m`` of the farthest."""
+def _deepest(pico: Pico, sides: list[str], margin_m: float, window_deg: float) -> list[str]:
+    """Of ``sides``, those whose maze axis (its nearest reading within ±``window_deg``) reads
+    free within ``margin_m`` of the farthest."""
     p = pico.percept
     if p is None or not len(p.angles) or len(sides) < 2:
         return []
@@ -172,7 +173,7 @@ def _deepest(pico: Pico, sides: list[str], margin_m: float) -> list[str]:
     depth: dict[str, float] = {}
     for side in sides:
         axis_deg = math.degrees(SIDE_BEARINGS[side] + offset)
-        reading = nearest_in(pico, axis_deg - 2.0, axis_deg + 2.0)
+        reading = nearest_in(pico, axis_deg - window_deg, axis_deg + window_deg)
         depth[side] = reading[1] if reading is not None else math.inf
     far = max(depth.values())
     return [s for s in sides if depth[s] >= far - margin_m]
@@ -201,9 +202,15 @@ def choose_direction(
     dead_end_wall_margin_m: float = 0.1,
     dead_end_min_gap_m: float = 0.7,
     dead_end_min_line_m: float = 0.25,
+    dead_end_axis_window_deg: float = 2.0,
+    dead_end_beyond_m: float = 0.3,
+    dead_end_corner_m: float = 0.2,
+    dead_end_view_slack_deg: float = 15.0,
+    dead_end_edge_deg: float = 6.0,
     dead_end_keep_last: bool = True,
     deepest_first: bool = False,
     deepest_margin_m: float = 0.5,
+    deepest_window_deg: float = 2.0,
 ) -> None:
     """Choose the way out of this crossing (memory.turn_choice) by the Mapper, or by the strategy.
 
@@ -226,11 +233,13 @@ def choose_direction(
     ends ``dead_end_from_m`` or more along it ending within ``dead_end_half_width_m`` of the
     axis and within ``dead_end_wall_margin_m`` of its side wall's line, the far wall near
     enough for a gap of ``dead_end_min_gap_m`` to show, no side wall nearer its axis than
-    ``dead_end_min_line_m`` (pico_fsm.behaviour.arms.closed_arm) — is a dead end at once
+    ``dead_end_min_line_m`` (pico_fsm.behaviour.arms.closed_arm, whose other parameters the
+    remaining ``dead_end_*`` are) — is a dead end at once
     (``Mapper.dead_seen``); with ``dead_end_keep_last`` not the last unexplored one, and never
     the one a sign points down (the sign is followed, as before).
     ``deepest_first``: else, of the unexplored openings, the strategy chooses among those that
-    read free (along their maze axis) within ``deepest_margin_m`` of the farthest.
+    read free (along their maze axis, within ±``deepest_window_deg``) within
+    ``deepest_margin_m`` of the farthest.
     """
     from pico_fsm.behaviour.signs import mark_used, sign_choice
 
@@ -278,6 +287,11 @@ def choose_direction(
                 wall_margin_m=dead_end_wall_margin_m,
                 min_gap_m=dead_end_min_gap_m,
                 min_line_m=dead_end_min_line_m,
+                axis_window_deg=dead_end_axis_window_deg,
+                beyond_m=dead_end_beyond_m,
+                corner_m=dead_end_corner_m,
+                view_slack_deg=dead_end_view_slack_deg,
+                edge_deg=dead_end_edge_deg,
             ):
                 if dead_end_keep_last and len(mapper.unexplored()) < 2:
                     break  # the last way on is driven, not turned back from
@@ -285,7 +299,7 @@ def choose_direction(
         if sign is not None and not set(prefer) & set(options):  # open space comes first
             prefer = [sign[0]]
         if deepest_first and isinstance(mapper, Mapper) and not set(prefer) & set(options):
-            prefer = _deepest(pico, mapper.unexplored(), deepest_margin_m)
+            prefer = _deepest(pico, mapper.unexplored(), deepest_margin_m, deepest_window_deg)
         try:
             choice = mapper.choose(strategy, prefer=prefer)
         except ReplayError as lost:  # the plan does not fit this crossing: LostAtCrossing

@@ -390,6 +390,16 @@ def _view_beams(angles: np.ndarray, view_rad: float) -> np.ndarray:
     return view
 
 
+# Beyond this every safety threshold is far exceeded: safety_ranges looks no farther.
+SAFETY_NEAR_M = 1.0
+
+
+def _median_half(angles: np.ndarray, raw_window_deg: float) -> int:
+    """Half the raw running median's window, in beams (at least one)."""
+    step = abs(float(angles[1] - angles[0])) or 1.0
+    return max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+
+
 def safety_ranges(
     averaged: np.ndarray,
     angles: np.ndarray,
@@ -397,7 +407,7 @@ def safety_ranges(
     valid: np.ndarray | None,
     raw_window_deg: float,
     corner_margin_m: float,
-    near_m: float = 1.0,
+    near_m: float = SAFETY_NEAR_M,
 ) -> np.ndarray:
     """The averaged ranges, except where the latest raw scan sees something markedly nearer.
 
@@ -414,8 +424,7 @@ def safety_ranges(
         return averaged
     from pico_fsm.perception._kernels import safety_kernel
 
-    step = abs(float(angles[1] - angles[0])) or 1.0
-    half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+    half = _median_half(angles, raw_window_deg)
     if valid is None or valid.shape != raw.shape:
         valid = np.ones(raw.shape, dtype=bool)  # no mask: every finite beam counts
     out = np.empty(averaged.shape)
@@ -441,13 +450,12 @@ def safety_ranges_numpy(
     valid: np.ndarray | None,
     raw_window_deg: float,
     corner_margin_m: float,
-    near_m: float = 1.0,
+    near_m: float = SAFETY_NEAR_M,
 ) -> np.ndarray:
     """:func:`safety_ranges` in plain numpy (the reference its kernel is tested against)."""
     if raw is None or raw.shape != averaged.shape or averaged.size < 2:
         return averaged
-    step = abs(float(angles[1] - angles[0])) or 1.0
-    half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+    half = _median_half(angles, raw_window_deg)
     values = np.where(np.isfinite(raw), raw, np.inf)
     if valid is not None and valid.shape == raw.shape:
         values = np.where(valid, values, np.inf)  # ignored / masked beams: never near
@@ -476,6 +484,12 @@ class _SafetyMemo:
         self.percept: Percept | None = None
         self.ranges: dict[tuple[float, float], np.ndarray] = {}
 
+    def of(self, percept: Percept) -> dict[tuple[float, float], np.ndarray]:
+        """The ranges known of ``percept`` (none yet for a new one)."""
+        if self.percept is not percept:
+            self.percept, self.ranges = percept, {}
+        return self.ranges
+
 
 _SAFETY_MEMO = _SafetyMemo()
 
@@ -484,15 +498,12 @@ def percept_safety_ranges(
     percept: Percept, raw_window_deg: float, corner_margin_m: float
 ) -> np.ndarray:
     """:func:`safety_ranges` of ``percept``, computed once per percept and parameters."""
-    if _SAFETY_MEMO.percept is not percept:
-        _SAFETY_MEMO.percept, _SAFETY_MEMO.ranges = percept, {}
+    known = _SAFETY_MEMO.of(percept)
     key = (raw_window_deg, corner_margin_m)
-    if key not in _SAFETY_MEMO.ranges:
+    if key not in known:
         p = percept
-        _SAFETY_MEMO.ranges[key] = safety_ranges(
-            p.ranges, p.angles, p.raw, p.valid, raw_window_deg, corner_margin_m
-        )
-    return _SAFETY_MEMO.ranges[key]
+        known[key] = safety_ranges(p.ranges, p.angles, p.raw, p.valid, *key)
+    return known[key]
 
 
 def percept_nearest_m(
@@ -503,20 +514,17 @@ def percept_nearest_m(
     ranges of this percept are not known yet, one compiled call computes them (remembered as
     :func:`percept_safety_ranges` would) and the nearest range of the view; the same values
     (``tests/test_kernels_match_numpy.py``)."""
-    memo = _SAFETY_MEMO
     key = (raw_window_deg, corner_margin_m)
-    if memo.percept is percept and key in memo.ranges or not _fuses(percept, view_rad):
+    known = _SAFETY_MEMO.of(percept)
+    if key in known or not _fuses(percept, view_rad):
         ranges = percept_safety_ranges(percept, raw_window_deg, corner_margin_m)
         near = nearest_obstacle(percept.extrema.minima, ranges, percept.angles, view_rad)
         return near[1] if near is not None else math.inf
     from pico_fsm.perception._kernels import safety_nearest_kernel
 
-    if memo.percept is not percept:
-        memo.percept, memo.ranges = percept, {}
     averaged, angles, raw, valid = percept.ranges, percept.angles, percept.raw, percept.valid
     assert raw is not None  # (_fuses)
-    step = abs(float(angles[1] - angles[0])) or 1.0  # as safety_ranges
-    half = max(1, round(math.radians(raw_window_deg) / 2.0 / step))
+    half = _median_half(angles, raw_window_deg)
     if valid is None or valid.shape != raw.shape:
         valid = np.ones(raw.shape, dtype=bool)
     view = _view_beams(angles, view_rad)
@@ -528,12 +536,12 @@ def percept_nearest_m(
         np.ascontiguousarray(valid, dtype=bool),
         half,
         float(corner_margin_m),
-        1.0,  # safety_ranges' near_m
+        SAFETY_NEAR_M,
         out,
         start,
         start + view.size,
     )
-    memo.ranges[key] = out if replaced else averaged
+    known[key] = out if replaced else averaged
     best = closest(percept.extrema.minima)
     if i >= 0 and (best is None or out[i] < best.distance):
         return float(out[i])
